@@ -1,0 +1,5 @@
+add_executable(mirage main.cpp)
+target_link_libraries(mirage PRIVATE mirage::parser mirage::build_info CLI11::CLI11)
+mirage_target_warnings(mirage)
+# mirage's own include folder (base.mi and friends) sits next to the binary: <bin>/../share/mirage/include.
+target_compile_definitions(mirage PRIVATE MIRAGE_SHARE_RELATIVE="../share/mirage")

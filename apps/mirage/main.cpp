@@ -1,0 +1,104 @@
+// mirage: the command-line program.
+//
+//   mirage --parse-only FILE...   read scene files and report diagnostics
+//   mirage --dump FILE            print the scene database (and each render job's placements)
+//
+// Exit codes: 0 success, 1 scene errors, 2 usage errors.
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <iostream>
+#include <unistd.h>
+
+#include "engine/build_info.h"
+#include "engine/scene/dump.h"
+#include "engine/scene/flatten.h"
+#include "parser/reader.h"
+
+namespace {
+
+std::string executable_dir() {
+    std::error_code ec;
+    auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+    return ec ? std::string(".") : p.parent_path().string();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"mirage: renders mental ray .mi scenes with plugin shaders"};
+    app.set_version_flag("--version", [] {
+        return std::string("mirage ") + mirage::version_string() + "\n" + mirage::library_versions();
+    });
+    bool parse_only = false;
+    bool dump = false;
+    bool allow_undeclared = false;
+    bool unset_flags_on = false;
+    uint32_t max_errors = 20;
+    std::vector<std::string> include_dirs;
+    std::vector<std::string> files;
+    app.add_flag("--parse-only", parse_only, "Read the files and report diagnostics; exit 0 if there are no errors");
+    app.add_flag("--dump", dump, "Print the scene database in a stable text form (and each render job's placements)");
+    app.add_option("-I,--include-dir", include_dirs, "Add a folder to the $include search path")->type_name("DIR");
+    app.add_option("--max-errors", max_errors, "Stop after this many errors (0: no limit)")->capture_default_str();
+    app.add_flag("--allow-undeclared", allow_undeclared,
+                 "Report shaders without a declaration as warnings instead of errors");
+    app.add_flag("--unset-flags-on", unset_flags_on,
+                 "Treat object flags (visible, shadow, trace, ...) that nothing sets as on (default: off)");
+    app.add_option("files", files, "Scene files (.mi)")->type_name("FILE");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::cerr << "mirage: " << e.what() << "\nRun 'mirage --help' for usage.\n";
+        return 2;
+    }
+    if (parse_only == dump) {
+        std::cerr << "mirage: choose one of --parse-only or --dump (rendering comes with the renderer)\n"
+                     "Run 'mirage --help' for usage.\n";
+        return 2;
+    }
+    if (files.empty() || (dump && files.size() != 1)) {
+        std::cerr << "mirage: " << (dump ? "--dump takes exactly one scene file" : "no scene file given")
+                  << "\nRun 'mirage --help' for usage.\n";
+        return 2;
+    }
+
+    mirage::SourceFiles sources;
+    mirage::Diagnostics diags(sources);
+    diags.set_stream(&std::cerr);
+    diags.set_max_errors(max_errors);
+    mirage::ReaderOptions options;
+    options.include_dirs = include_dirs;
+    options.builtin_include_dir = executable_dir() + "/" MIRAGE_SHARE_RELATIVE "/include";
+    options.undeclared_shader_is_error = !allow_undeclared;
+    mirage::FlattenPolicy policy;
+    policy.unset_flags_on = unset_flags_on;
+    std::string placements;
+    if (dump) {
+        options.on_render = [&](const mirage::RenderJob& job, mirage::Database& db) {
+            // Placements as they are when the job is rendered: later incremental changes must not
+            // alter an earlier frame.
+            mirage::FlatScene flat;
+            std::ostringstream os;
+            if (mirage::flatten(db, job, policy, diags, flat)) mirage::dump_flat_scene(job, flat, os);
+            placements += os.str();
+        };
+    }
+    bool ok = true;
+    for (const auto& f : files) {
+        mirage::Database db;
+        mirage::Reader reader(db, sources, diags, options);
+        ok = reader.read_file(f) && ok;
+        if (dump) {
+            mirage::dump_database(db, std::cout);
+            std::cout << placements;
+        }
+    }
+    if (diags.error_count() || diags.warning_count())
+        std::cerr << "mirage: " << diags.error_count() << " error(s), " << diags.warning_count() << " warning(s)\n";
+    return ok && diags.error_count() == 0 ? 0 : 1;
+}

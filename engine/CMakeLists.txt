@@ -1,0 +1,21 @@
+# engine/: the scene database, and (in later stages) the plugin host and the renderer.
+
+# core: locations, diagnostics and matrix math, shared by every part of mirage.
+add_library(mirage_core STATIC core/source.cpp core/diagnostics.cpp core/matrix.cpp)
+add_library(mirage::core ALIAS mirage_core)
+target_include_directories(mirage_core PUBLIC ${PROJECT_SOURCE_DIR})
+mirage_target_warnings(mirage_core)
+
+# scene: the scene database, instance flattening and the text dump. Knows nothing of MI syntax.
+add_library(mirage_scene STATIC scene/database.cpp scene/flatten.cpp scene/dump.cpp)
+add_library(mirage::scene ALIAS mirage_scene)
+target_link_libraries(mirage_scene PUBLIC mirage::core)
+mirage_target_warnings(mirage_scene)
+
+# build_info: versions of mirage and of the libraries it is built on.
+add_library(mirage_build_info STATIC build_info.cpp)
+add_library(mirage::build_info ALIAS mirage_build_info)
+target_compile_definitions(mirage_build_info PRIVATE MIRAGE_VERSION_STRING="${PROJECT_VERSION}")
+target_link_libraries(mirage_build_info PRIVATE mirage::dep::embree mirage::dep::oiio mirage::dep::ocio
+                      mirage::dep::opensubdiv mirage::dep::tbb)
+target_include_directories(mirage_build_info PUBLIC ${PROJECT_SOURCE_DIR})
