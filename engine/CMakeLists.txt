@@ -1,7 +1,7 @@
 # engine/: the scene database, and (in later stages) the plugin host and the renderer.
 
 # core: locations, diagnostics and matrix math, shared by every part of mirage.
-add_library(mirage_core STATIC core/source.cpp core/diagnostics.cpp core/matrix.cpp)
+add_library(mirage_core STATIC core/source.cpp core/diagnostics.cpp core/matrix.cpp core/bulk_vector.cpp)
 add_library(mirage::core ALIAS mirage_core)
 target_include_directories(mirage_core PUBLIC ${PROJECT_SOURCE_DIR})
 mirage_target_warnings(mirage_core)
@@ -19,3 +19,10 @@ target_compile_definitions(mirage_build_info PRIVATE MIRAGE_VERSION_STRING="${PR
 target_link_libraries(mirage_build_info PRIVATE mirage::dep::embree mirage::dep::oiio mirage::dep::ocio
                       mirage::dep::opensubdiv mirage::dep::tbb)
 target_include_directories(mirage_build_info PUBLIC ${PROJECT_SOURCE_DIR})
+
+if(MIRAGE_BUILD_TESTS)
+  add_executable(engine_tests core/matrix_test.cpp scene/flatten_test.cpp)
+  target_link_libraries(engine_tests PRIVATE mirage::scene GTest::gtest_main)
+  mirage_target_warnings(engine_tests)
+  gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
+endif()

@@ -4,7 +4,9 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "engine/core/bulk_vector.h"
 #include "engine/core/diagnostics.h"
 #include "engine/core/source.h"
 
@@ -48,12 +50,14 @@ public:
     bool skip_to_directive_line();
     const char* position() const { return p_; }
 
+
 private:
     SourceLocation here() const;
     void skip_space_and_comments();
     Token make(Tok k, const char* b, const char* e, SourceLocation loc) const;
     Token lex_number(SourceLocation loc);
     Token lex_string(SourceLocation loc);
+    friend class FastScanner;  // bulk geometry scanning over the same buffer (fast_scan.cpp)
 
     const SourceBuffer& buffer_;
     const char* p_;

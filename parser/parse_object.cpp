@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 
+#include "parser/fast_scan.h"
 #include "parser/parser.h"
 
 namespace mirage {
@@ -139,6 +140,16 @@ void Parser::vectors(Group& g) {
             continue;
         }
         if (!t.is_number()) return;
+        if (ts_.fast_ready()) {
+            // Whole triples straight from the buffer; anything the fast path will not take (a
+            // partial vector, an odd number) is left to the token path below, which reports it.
+            float buf[3 * 1024];
+            size_t n = ts_.fast([&](Lexer& lx, const Token& start) {
+                return FastScanner::floats(lx, start, buf, sizeof buf / sizeof buf[0], 3);
+            });
+            for (size_t i = 0; i < n; i += 3) g.vectors.push_back(Vec3f{buf[i], buf[i + 1], buf[i + 2]});
+            if (n) continue;
+        }
         Vec3f v;
         v.x = static_cast<float>(number("a vector component"));
         v.y = static_cast<float>(number("the vector's y component"));
@@ -167,6 +178,11 @@ void Parser::vertices(Group& g) {
     bool first = true;
     uint32_t slots[64];
     while (at_symbol("v")) {
+        if (!first && ts_.fast_ready()) {
+            const uint32_t limit = static_cast<uint32_t>(std::min<size_t>(g.vectors.size(), UINT32_MAX));
+            if (ts_.fast([&](Lexer& lx, const Token& s) { return FastScanner::vertices(lx, s, limit, g.layout, g.vertices); }))
+                continue;
+        }
         Token vt = take();
         VertexLayout lay;
         uint32_t n = 0;
@@ -246,6 +262,12 @@ uint32_t Parser::polygon_material(Object& o) {
         return static_cast<uint32_t>(v);
     }
     if (!at(Tok::string)) return kNoMaterial;  // the previous polygon's material
+    // Most polygons repeat the previous polygon's material: compare before building strings.
+    if (last_material_ != kNoMaterial && !peek().escaped && namespaces_.empty() &&
+        peek().text() == o.material_names[last_material_]) {
+        ts_.advance();
+        return last_material_;
+    }
     Token t = take();
     std::string n = ref(unescape(t));
     auto it = material_index_.find(n);
@@ -269,6 +291,9 @@ void Parser::polygon(Object& o, Group& g, PolygonKind kind) {
     auto loop = [&](const Token& at_tok, const char* what) {
         size_t start = g.indices.size();
         while (at(Tok::integer)) {
+            if (ts_.fast_ready() &&
+                ts_.fast([&](Lexer& lx, const Token& s) { return FastScanner::indices(lx, s, nverts, g.indices); }))
+                continue;
             const Token& t = peek();
             int64_t v = 0;
             if (!token_to_int(t, v) || v < 0 || static_cast<uint64_t>(v) >= nverts) {
@@ -321,6 +346,14 @@ void Parser::group(Object& o) {
             fail_here("a polygon (c, p, strip, fan), a curve, a surface or 'end group'");
         }
         std::string_view w = t.text();
+        if (!o.tagged && last_material_ != kNoMaterial && namespaces_.empty() && ts_.fast_ready() &&
+            (w == "c" || w == "cp" || w == "p")) {
+            const uint32_t nverts = g.vertex_count();
+            const std::string& mtl = o.material_names[last_material_];
+            if (mtl.find_first_of("\\\"") == std::string::npos &&
+                ts_.fast([&](Lexer& lx, const Token& s) { return FastScanner::polygons(lx, s, mtl, last_material_, nverts, g); }))
+                continue;
+        }
         if (w == "c" || w == "cp") polygon(o, g, PolygonKind::convex);
         else if (w == "p") polygon(o, g, PolygonKind::concave);
         else if (w == "strip") polygon(o, g, PolygonKind::strip);

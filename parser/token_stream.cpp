@@ -54,15 +54,30 @@ void TokenStream::open_string(const std::string& name, std::string text) {
     has_next_ = false;
 }
 
+void TokenStream::resolve() {
+    while (current_.kind == Tok::directive) {
+        Token d = current_;
+        directive(d);
+        current_ = lex();
+    }
+}
+
 const Token& TokenStream::peek2() {
+    resolve();
     if (!has_next_) {
         next_ = lex();
+        // Looking two tokens ahead carries out a directive early; only `end` checks do this.
+        while (next_.kind == Tok::directive) {
+            directive(next_);
+            next_ = lex();
+        }
         has_next_ = true;
     }
     return next_;
 }
 
 Token TokenStream::take() {
+    resolve();
     Token t = current_;
     if (has_next_) {
         current_ = next_;
@@ -83,10 +98,7 @@ Token TokenStream::lex() {
         }
         Frame& f = stack_.back();
         Token t = f.lexer->next();
-        if (t.kind == Tok::directive) {
-            directive(t);
-            continue;
-        }
+        if (t.kind == Tok::directive) return t;
         if (t.kind == Tok::eof) {
             for (const auto& c : f.conditionals)
                 diags_.error(c.loc, "unterminated-conditional", "this conditional has no matching '$endif'");
@@ -94,7 +106,7 @@ Token TokenStream::lex() {
             stack_.pop_back();
             continue;
         }
-        if ((++tokens_since_release_ & 0xfffff) == 0) f.buffer->release_before(t.begin - (1 << 20));
+        if ((++tokens_since_release_ & 0x3ffff) == 0) f.buffer->release_before(t.begin);
         return t;
     }
 }

@@ -22,9 +22,28 @@ public:
     bool open_file(const std::string& path, SourceLocation included_from);
     void open_string(const std::string& name, std::string text);
 
-    const Token& peek() { return current_; }
+    // A directive is carried out only when the token after it is needed, so `set "k" "v"`
+    // followed by `$ifdef "k"` sees the variable set.
+    const Token& peek() {
+        if (current_.kind == Tok::directive) resolve();
+        return current_;
+    }
     const Token& peek2();  // the token after peek()
     Token take();
+    void advance() { take(); }
+    // Fast paths (see fast_scan.h): usable when nothing was peeked beyond peek(). `scan` gets
+    // the lexer positioned at peek() and reads ahead itself; peek() is then the token after what
+    // it consumed.
+    bool fast_ready() const {
+        return !has_next_ && !stack_.empty() && current_.kind != Tok::eof && current_.kind != Tok::directive;
+    }
+    template <class Scan> size_t fast(Scan&& scan) {
+        Frame& f = stack_.back();
+        size_t n = scan(*f.lexer, current_);
+        current_ = lex();
+        f.buffer->release_before(current_.begin);
+        return n;
+    }
 
     void set_variable(const std::string& name, const std::string& value) { variables_[name] = value; }
     bool has_variable(const std::string& name) const { return variables_.count(name) != 0; }
@@ -53,7 +72,8 @@ private:
         std::vector<Conditional> conditionals;
     };
 
-    Token lex();  // the next grammar token, handling directives and end of files
+    Token lex();      // the next token; directives come back unprocessed; ends of included files pop
+    void resolve();   // carries out pending directives at current_
     void directive(const Token& t);
     void include(const Token& t, std::string_view args);
     bool evaluate(const Token& t, std::string_view word, std::string_view args);

@@ -39,7 +39,9 @@ int main(int argc, char** argv) {
     std::vector<std::string> files;
     app.add_flag("--parse-only", parse_only, "Read the files and report diagnostics; exit 0 if there are no errors");
     app.add_flag("--dump", dump, "Print the scene database in a stable text form (and each render job's placements)");
-    app.add_option("-I,--include-dir", include_dirs, "Add a folder to the $include search path")->type_name("DIR");
+    app.add_option("-I,--include-dir", include_dirs, "Add a folder to the $include search path (repeatable)")
+        ->type_name("DIR")
+        ->allow_extra_args(false);
     app.add_option("--max-errors", max_errors, "Stop after this many errors (0: no limit)")->capture_default_str();
     app.add_flag("--allow-undeclared", allow_undeclared,
                  "Report shaders without a declaration as warnings instead of errors");

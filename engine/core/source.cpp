@@ -1,5 +1,6 @@
 #include "source.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
@@ -51,6 +52,7 @@ std::unique_ptr<SourceBuffer> SourceBuffer::map_file(const std::string& path, st
     b->data_ = static_cast<const char*>(p);
     b->size_ = static_cast<size_t>(st.st_size);
     b->mapped_ = true;
+    b->populate(0);
     return b;
 }
 
@@ -58,10 +60,32 @@ SourceBuffer::~SourceBuffer() {
     if (mapped_) ::munmap(const_cast<char*>(data_), size_);
 }
 
+#ifndef MADV_POPULATE_READ
+#define MADV_POPULATE_READ 22  // Linux 5.14
+#endif
+
+// The read-ahead window: populated in one madvise call when reading gets within half of its end.
+static constexpr size_t kWindow = size_t(16) << 20;
+
+void SourceBuffer::populate(size_t from) {
+    static const size_t page = static_cast<size_t>(::sysconf(_SC_PAGESIZE));
+    size_t begin = std::max(from, populated_) / page * page;
+    size_t end = std::min(size_, from + kWindow);
+    if (end <= begin) return;
+    // Older kernels reject the advice; the pages then fault in one by one as before.
+    ::madvise(const_cast<char*>(data_) + begin, end - begin, MADV_POPULATE_READ);
+    populated_ = end;
+}
+
 void SourceBuffer::release_before(const char* p) {
     if (!mapped_) return;
+    size_t pos = static_cast<size_t>(p - data_);
+    if (pos + kWindow / 2 > populated_ && populated_ < size_) populate(pos);
     static const size_t page = static_cast<size_t>(::sysconf(_SC_PAGESIZE));
-    size_t upto = static_cast<size_t>(p - data_) / page * page;
+    // Keep the last MiB: the current and peeked tokens, and diagnostics, may still look back.
+    size_t at = static_cast<size_t>(p - data_);
+    if (at < (1u << 20)) return;
+    size_t upto = (at - (1u << 20)) / page * page;
     if (upto <= released_ + (8u << 20)) return;  // release in steps of at least 8 MiB
     ::madvise(const_cast<char*>(data_) + released_, upto - released_, MADV_DONTNEED);
     released_ = upto;

@@ -34,7 +34,8 @@ public:
     const char* begin() const { return data_; }
     const char* end() const { return data_ + size_; }
     size_t size() const { return size_; }
-    // Tells the OS the bytes before `p` are no longer needed (a hint; they stay readable).
+    // Reading has reached `p`: maps the window ahead in one call (instead of a page fault per 4 KiB
+    // page) and tells the OS the bytes well behind are no longer needed (they stay readable).
     void release_before(const char* p);
 
 private:
@@ -43,6 +44,8 @@ private:
     size_t size_ = 0;
     bool mapped_ = false;
     size_t released_ = 0;
+    size_t populated_ = 0;
+    void populate(size_t from);
     std::string owned_;
 };
 

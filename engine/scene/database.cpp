@@ -113,7 +113,7 @@ std::vector<const Declaration*> Database::declarations() const {
     return out;
 }
 
-template <class T> static size_t bytes_of(const std::vector<T>& v) { return v.size() * sizeof(T); }
+template <class V> static size_t bytes_of(const V& v) { return v.size() * sizeof(typename V::value_type); }
 
 size_t Group::bytes() const {
     size_t b = bytes_of(vectors) + bytes_of(vertices) + bytes_of(vertex_flags) + bytes_of(indices) +

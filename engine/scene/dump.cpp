@@ -87,7 +87,7 @@ struct Dumper {
         return s;
     }
     std::string vec(const Vec3& v) const { return num(v.x) + " " + num(v.y) + " " + num(v.z); }
-    template <class T> std::string ints(const std::vector<T>& v) const {
+    template <class V> std::string ints(const V& v) const {
         std::string s;
         for (size_t i = 0; i < v.size(); ++i) s += (i ? " " : "") + std::to_string(v[i]);
         return s;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/bulk_vector.h"
 #include "engine/scene/value.h"
 
 namespace mirage {
@@ -180,13 +181,13 @@ struct Group {
     SourceLocation loc;
     bool has_merge = false;
     double merge = 0;
-    std::vector<Vec3f> vectors;
+    BulkVector<Vec3f> vectors;
     VertexLayout layout;
-    std::vector<uint32_t> vertices;  // layout.stride() slots per vertex
+    BulkVector<uint32_t> vertices;  // layout.stride() slots per vertex
     std::vector<VertexFlagEntry> vertex_flags;
-    std::vector<uint32_t> indices;    // polygon loops' vertex indices, concatenated
-    std::vector<uint32_t> loop_ends;  // end of each loop in `indices`
-    std::vector<Polygon> polygons;
+    BulkVector<uint32_t> indices;    // polygon loops' vertex indices, concatenated
+    BulkVector<uint32_t> loop_ends;  // end of each loop in `indices`
+    BulkVector<Polygon> polygons;
     std::vector<Curve> curves;
     std::vector<SpaceCurve> space_curves;
     std::vector<Surface> surfaces;
@@ -220,8 +221,8 @@ struct TriList {
     uint32_t border_count = 0;
     std::vector<int64_t> data;     // `data i j`
     uint32_t floats_per_vertex = 3;
-    std::vector<float> vertex_data;
-    std::vector<uint32_t> triangles;  // 3 (or 4 with labels) per triangle
+    BulkVector<float> vertex_data;
+    BulkVector<uint32_t> triangles;  // 3 (or 4 with labels) per triangle
     std::vector<uint32_t> border;
     std::vector<Approximation> approximations;
 };
@@ -236,8 +237,8 @@ struct Hair {
     int64_t max_size = -1, max_depth = -1;
     std::vector<Setting> hair_data;    // per hair: n, m k, t k, radius, u k
     std::vector<Setting> vertex_data;  // per vertex: likewise
-    std::vector<float> scalars;
-    std::vector<uint32_t> offsets;
+    BulkVector<float> scalars;
+    BulkVector<uint32_t> offsets;
 };
 
 }  // namespace mirage
