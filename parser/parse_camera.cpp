@@ -297,7 +297,7 @@ bool Parser::option_item(Options& o, bool mi1_view) {
                 break;
             }
             if (!matched) {
-                if (optional) break;  // later optional arguments need this one
+                if (optional) continue;
                 std::string want;
                 for (std::string_view alt : split_alternatives(arg)) {
                     if (!want.empty()) want += " or ";

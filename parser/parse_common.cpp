@@ -386,7 +386,8 @@ void Parser::parse_all() {
             while (!at(Tok::eof)) statement();
             break;
         } catch (const ParseError&) {
-            recover(current_block_);
+            std::string block = current_block_;  // recover() resets current_block_
+            recover(block);
         }
     }
     if (!namespaces_.empty())

@@ -1,6 +1,8 @@
 #include "dump.h"
 
 #include <charconv>
+#include <cmath>
+#include <cstdio>
 #include <ostream>
 #include <sstream>
 
@@ -83,6 +85,22 @@ struct Dumper {
         for (int r = 0; r < 4; ++r) {
             s += r ? "  " : "";
             for (int c = 0; c < 4; ++c) s += (c ? " " : "") + num(m(r, c));
+        }
+        return s;
+    }
+    // Computed matrices (products, inverses) print with 12 significant digits, so the text does
+    // not depend on the last bits of the arithmetic.
+    static std::string derived(const Matrix4& m) {
+        std::string s;
+        char buf[32];
+        for (int r = 0; r < 4; ++r) {
+            s += r ? "  " : "";
+            for (int c = 0; c < 4; ++c) {
+                double v = m(r, c);
+                if (std::fabs(v) < 1e-12) v = 0;
+                std::snprintf(buf, sizeof buf, "%.12g", v);
+                s += (c ? " " : "") + std::string(buf);
+            }
         }
         return s;
     }
@@ -585,7 +603,6 @@ void dump_database(const Database& db, std::ostream& os) {
 }
 
 void dump_flat_scene(const RenderJob& job, const FlatScene& s, std::ostream& os) {
-    Dumper d{os};
     os << "placement of render job at line " << job.loc.line << ": root " << quote(job.root) << "\n";
     auto path = [&](const Placement& p) {
         std::string str;
@@ -594,17 +611,17 @@ void dump_flat_scene(const RenderJob& job, const FlatScene& s, std::ostream& os)
     };
     if (s.camera) {
         os << "  camera " << quote(s.camera->name) << " via " << path(s.camera_placement) << "\n";
-        os << "    world_to_camera " << d.matrix(s.camera_placement.world_to_local) << "\n";
-        os << "    camera_to_world " << d.matrix(s.camera_placement.local_to_world) << "\n";
+        os << "    world_to_camera " << Dumper::derived(s.camera_placement.world_to_local) << "\n";
+        os << "    camera_to_world " << Dumper::derived(s.camera_placement.local_to_world) << "\n";
     }
     for (const auto& p : s.lights) {
         os << "  light " << quote(p.item->name) << " via " << path(p) << "\n";
-        os << "    local_to_world " << d.matrix(p.local_to_world) << "\n";
+        os << "    local_to_world " << Dumper::derived(p.local_to_world) << "\n";
     }
     for (const auto& p : s.objects) {
         const ResolvedFlags& f = p.flags;
         os << "  object " << quote(p.item->name) << " via " << path(p) << "\n";
-        os << "    local_to_world " << d.matrix(p.local_to_world) << "\n";
+        os << "    local_to_world " << Dumper::derived(p.local_to_world) << "\n";
         os << "    flags visible=" << (f.visible ? "on" : "off") << " shadow=" << int(f.shadow)
            << " reflection=" << int(f.reflection) << " refraction=" << int(f.refraction)
            << " transparency=" << int(f.transparency) << " finalgather=" << int(f.finalgather)
@@ -614,7 +631,7 @@ void dump_flat_scene(const RenderJob& job, const FlatScene& s, std::ostream& os)
             for (const auto& m : p.materials) os << " " << quote(m);
             os << (p.material_array ? " ]" : "") << "\n";
         }
-        if (p.motion_world_to_local) os << "    motion world_to_local " << d.matrix(*p.motion_world_to_local) << "\n";
+        if (p.motion_world_to_local) os << "    motion world_to_local " << Dumper::derived(*p.motion_world_to_local) << "\n";
         if (p.lights) {
             os << "    lights" << (p.lights->exclusive ? " exclusive" : "");
             for (const auto& l : p.lights->lights) os << " " << quote(l);
