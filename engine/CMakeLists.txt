@@ -12,12 +12,15 @@ add_library(mirage::scene ALIAS mirage_scene)
 target_link_libraries(mirage_scene PUBLIC mirage::core)
 mirage_target_warnings(mirage_scene)
 
-# build_info: versions of mirage and of the libraries it is built on.
+# build_info: versions of mirage and of the libraries it is built against (headers only, so
+# linking it loads nothing).
 add_library(mirage_build_info STATIC build_info.cpp)
 add_library(mirage::build_info ALIAS mirage_build_info)
 target_compile_definitions(mirage_build_info PRIVATE MIRAGE_VERSION_STRING="${PROJECT_VERSION}")
-target_link_libraries(mirage_build_info PRIVATE mirage::dep::embree mirage::dep::oiio mirage::dep::ocio
-                      mirage::dep::opensubdiv mirage::dep::tbb)
+foreach(dep embree oiio ocio opensubdiv tbb)
+  target_include_directories(mirage_build_info SYSTEM PRIVATE
+    $<TARGET_PROPERTY:mirage::dep::${dep},INTERFACE_INCLUDE_DIRECTORIES>)
+endforeach()
 target_include_directories(mirage_build_info PUBLIC ${PROJECT_SOURCE_DIR})
 
 if(MIRAGE_BUILD_TESTS)

@@ -218,6 +218,25 @@ struct Binder {
                 check_list(i.transform_shader);
                 break;
             }
+            case ElementKind::userdata: {
+                const auto& d = static_cast<const UserData&>(e);
+                if (d.source != UserData::Source::declared) break;
+                const Declaration* decl = db.declaration(d.reference);
+                if (!decl || decl->kind != Declaration::Kind::data) {
+                    error(d.loc, "undeclared-data",
+                          "data \"" + d.name + "\" uses data type \"" + d.reference + "\", which no 'declare data' defines");
+                    break;
+                }
+                for (const auto& p : d.params) {
+                    const ParamDecl* pd = find_param(decl->params, p.name);
+                    if (!pd) {
+                        error(p.loc, "unknown-parameter", "data type \"" + decl->name + "\" has no parameter \"" + p.name + "\"");
+                        continue;
+                    }
+                    check_value(p.value, *pd, p.name);
+                }
+                break;
+            }
             default: break;
         }
     }

@@ -81,7 +81,8 @@ const OptionForm kOptionForms[] = {
     {"shadowmap trace", "?b"},
     {"shadowmap window", "?b"},
     {"shadowmap bias", "f"},
-    {"shadowmap", "k(on|off|opengl|detail|only|true|false)"},
+    {"shadowmap only", "-"},
+    {"shadowmap", "k(on|off|opengl|detail|true|false)"},
     {"lightmap", "k(on|off|only|true|false)"},
     {"caustic accuracy", "i ?f"},
     {"caustic filter", "k(box|cone|gauss) ?f"},
@@ -249,10 +250,23 @@ bool Parser::option_item(Options& o, bool mi1_view) {
     Setting s = setting_of(key, first.loc);
     std::string_view spec = form->args;
     if (spec == "fn") {
-        ShaderList l = function_list();
+        // `state "s" ()` or `state [ "a" (), "b" () ]`; the first statement of a key in one
+        // definition replaces the list, later ones append.
+        ShaderList l;
+        if (accept(Tok::lbracket)) {
+            while (!accept(Tok::rbracket)) {
+                l.push_back(function());
+                if (!accept(Tok::comma) && !at(Tok::rbracket) && !at_function()) fail_here("',' or ']' in the shader list");
+            }
+        } else {
+            l = function_list();
+        }
         auto it = std::find_if(o.shaders.begin(), o.shaders.end(), [&](const auto& p) { return p.first == key; });
-        if (it != o.shaders.end()) it->second = std::move(l);
-        else o.shaders.emplace_back(key, std::move(l));
+        bool append = option_lists_seen_.count(key) != 0;
+        option_lists_seen_.insert(key);
+        if (it == o.shaders.end()) o.shaders.emplace_back(key, std::move(l));
+        else if (append) it->second.insert(it->second.end(), l.begin(), l.end());
+        else it->second = std::move(l);
         return true;
     }
     if (spec != "-") {
@@ -317,7 +331,10 @@ bool Parser::option_item(Options& o, bool mi1_view) {
             }
         }
     }
-    auto it = find_setting(o.settings, key);
+    // `caustic on` and `caustic 3` set different things (the switch and the mode bits).
+    if (std::string_view(form->args) == "b|i" && !s.args.empty() && s.args[0].kind == ValueKind::number)
+        s.key += " mode";
+    auto it = find_setting(o.settings, s.key);
     if (it != o.settings.end()) *it = std::move(s);
     else o.settings.push_back(std::move(s));
     return true;
@@ -347,6 +364,7 @@ template std::unique_ptr<Assembly> Parser::start<Assembly>(ElementKind, bool, co
 
 void Parser::options(bool incremental) {
     auto o = start<Options>(ElementKind::options, incremental, "an options name");
+    option_lists_seen_.clear();
     while (!at_symbol("end")) {
         if (!option_item(*o, false)) fail_here("an option statement or 'end options'");
     }
@@ -609,7 +627,15 @@ void Parser::view_block() {
     opt->name = prefix + "options";
     opt->loc = kw.loc;
     bool l = false, v = false, e = false, o = false;
+    option_lists_seen_.clear();
     while (!at_symbol("end")) {
+        if (at_symbol("samples") && ts_.peek2().is(Tok::integer)) {
+            // mi1 views take `min samples` and `max samples`; mental ray ignores `samples n` here.
+            Token t = take();
+            while (at(Tok::integer)) take();
+            diags_.warning(t.loc, "ignored", "'samples' is ignored in a mi1 view; use 'min samples' and 'max samples'");
+            continue;
+        }
         if (camera_item(*cam, l, v, e, o)) continue;
         if (option_item(*opt, true)) continue;
         fail_here("a view statement (output, resolution, aperture, samples, ...) or 'end view'");

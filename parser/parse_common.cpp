@@ -57,8 +57,18 @@ void Parser::expect_end(std::string_view block, std::string_view block2) {
 std::string Parser::name(const char* what) {
     const Token& t = peek();
     if (t.kind == Tok::string) return unescape(take());
-    if (t.kind == Tok::symbol) return std::string(take().text());  // unquoted names are legal
+    // Unquoted names are legal, but keywords are not names (the reference recommends quoting).
+    if (t.kind == Tok::symbol && !is_reserved(t.text())) return std::string(take().text());
     fail_here(what);
+}
+
+bool Parser::is_reserved(std::string_view w) {
+    static const char* words[] = {"end", "options", "camera", "light", "material", "object", "instance", "instgroup",
+                                  "render", "declare", "shader", "texture", "incremental", "delete", "frame", "view",
+                                  "group", "on", "off", "true", "false", "null"};
+    for (const char* k : words)
+        if (w == k) return true;
+    return false;
 }
 
 std::string Parser::scoped(const std::string& n) const {
@@ -197,7 +207,7 @@ void Parser::value_into(Value& v, uint32_t depth) {
                 return;
             }
             v.kind = ValueKind::connection;
-            v.text = name("a shader name after '='");
+            v.text = ref(name("a shader name after '='"));
             return;
         }
         case Tok::lbracket: {
@@ -301,7 +311,7 @@ ShaderList Parser::function_list() {
 void Parser::shader_list_statement(ShaderList& list, bool& seen) {
     // The first statement of a kind in a definition replaces the list; later ones append; a bare
     // keyword clears it.
-    if (!seen) list.clear();
+    if (!seen || !at_function()) list.clear();
     seen = true;
     while (at_function()) list.push_back(function());
 }
@@ -363,6 +373,7 @@ void Parser::setting_args(Setting& s, std::initializer_list<std::string_view> wo
             Value v;
             v.loc = t.loc;
             v.kind = ValueKind::string;
+            v.bare = true;
             v.text = std::string(take().text());
             s.args.push_back(std::move(v));
         } else {
@@ -509,7 +520,7 @@ bool Parser::command() {
         };
         if (w == "min" && cmp(req, ours) > 0)
             diags_.warning(s.loc, "version", "scene requires mental ray " + v + " or later; mirage implements 3.14");
-        if (w == "max" && req[0] < 3)
+        if (w == "max" && cmp(req, ours) < 0)
             diags_.warning(s.loc, "version", "scene requires mental ray " + v + " or earlier; mirage implements 3.14");
         return true;
     }
@@ -625,6 +636,7 @@ void Parser::statement() {
 
 void Parser::render_statement() {
     Token t = take();
+    const uint32_t errors_before = diags_.error_count();
     RenderJob job;
     job.loc = t.loc;
     job.dialect = RenderJob::Dialect::mi3;
@@ -655,6 +667,7 @@ void Parser::render_statement() {
         }
     }
     check(job.options, ElementKind::options, "the options");
+    if (diags_.error_count() != errors_before) return;  // reported; nothing to render
     finish_render(job);
 }
 
@@ -662,6 +675,8 @@ void Parser::registry() {
     RegistryEntry e;
     e.loc = peek().loc;
     e.name = name("a registry name");
+    // "{name}" and "name" are the same registry; "{name}" is how strings refer to it.
+    if (e.name.size() > 2 && e.name.front() == '{' && e.name.back() == '}') e.name = e.name.substr(1, e.name.size() - 2);
     for (;;) {
         if (at_symbol("end")) {
             expect_end("registry");

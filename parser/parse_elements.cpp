@@ -271,18 +271,32 @@ LightList Parser::light_list() {
 
 void Parser::instance(bool incremental) {
     auto in = start<Instance>(ElementKind::instance, incremental, "an instance name");
+    static const char* keywords[] = {"geometry", "visible", "shadow", "shadowmap", "trace", "select", "hardware",
+                                     "reflection", "refraction", "transparency", "caustic", "globillum",
+                                     "finalgather", "face", "shading", "hide", "transform", "motion", "light",
+                                     "material", "override", "approximate", "tag", "data", "attribute"};
+    auto is_keyword = [&](const Token& t) {
+        for (const char* k : keywords)
+            if (t.is_symbol(k)) return true;
+        return is_reserved(t.text());
+    };
     if (at(Tok::string)) in->item = ref(unescape(take()));
+    else if (at(Tok::symbol) && !is_keyword(peek())) in->item = ref(std::string(take().text()));
     bool override_next = false;
-    // Boolean tri-state: on = 2, off = 1. Mode tri-state: bits 0-1 force on, bits 2-3 force off.
+    // Boolean tri-state: on = 2, off = 1. Mode tri-state (4 bits): bits 0-1 force cast/receive
+    // on, bits 2-3 force them off; an integer is that 4-bit value as written (0 = inherit).
+    // `shadow off` means "casts no shadow, still receives", as on objects: force cast off (4) and
+    // receive on (2). `caustic|globillum|finalgather off` switches both off (12).
     auto tri_bool = [&](uint8_t& f) { f = boolean("on or off") ? 2 : 1; };
-    auto tri_mode = [&](uint8_t& f, bool optional) {
+    auto tri_mode = [&](uint8_t& f, bool optional, uint8_t off) {
         if (at(Tok::integer)) {
             Token m = peek();
-            int64_t v = integer("a mode (0..3)");
-            if (v < 0 || v > 3) diags_.error(m.loc, "bad-value", "mode must be 0..3 (1 cast, 2 receive, 3 both), found " + describe(m));
-            f = static_cast<uint8_t>((v & 3) | ((~v & 3) << 2));
+            int64_t v = integer("a mode (0..15)");
+            if (v < 0 || v > 15)
+                diags_.error(m.loc, "bad-value", "instance mode must be 0..15 (bits 0-1 force on, 2-3 force off), found " + describe(m));
+            f = static_cast<uint8_t>(v & 15);
         } else if (at_boolean() || !optional) {
-            f = boolean("on, off or a mode (0..3)") ? 3 : 12;
+            f = boolean("on, off or a mode (0..15)") ? 3 : off;
         } else {
             f = 3;
         }
@@ -304,13 +318,13 @@ void Parser::instance(bool incremental) {
         else if (w == "hardware") {
             if (at_boolean()) tri_bool(in->flags.hardware);
             else in->flags.hardware = 2;
-        } else if (w == "shadow") tri_mode(in->flags.shadow, false);
-        else if (w == "reflection") tri_mode(in->flags.reflection, false);
-        else if (w == "refraction") tri_mode(in->flags.refraction, false);
-        else if (w == "transparency") tri_mode(in->flags.transparency, false);
-        else if (w == "caustic") tri_mode(in->flags.caustic, true);
-        else if (w == "globillum") tri_mode(in->flags.globillum, true);
-        else if (w == "finalgather") tri_mode(in->flags.finalgather, true);
+        } else if (w == "shadow") tri_mode(in->flags.shadow, false, 6);
+        else if (w == "reflection") tri_mode(in->flags.reflection, false, 6);
+        else if (w == "refraction") tri_mode(in->flags.refraction, false, 6);
+        else if (w == "transparency") tri_mode(in->flags.transparency, false, 6);
+        else if (w == "caustic") tri_mode(in->flags.caustic, true, 12);
+        else if (w == "globillum") tri_mode(in->flags.globillum, true, 12);
+        else if (w == "finalgather") tri_mode(in->flags.finalgather, true, 12);
         else if (w == "face") {
             if (accept_symbol("front")) in->flags.face = 'f';
             else if (accept_symbol("back")) in->flags.face = 'b';
@@ -358,6 +372,8 @@ void Parser::instance(bool incremental) {
                 }
             } else if (at(Tok::string)) {
                 in->materials.push_back(ref(unescape(take())));
+            } else if (at(Tok::symbol) && !is_keyword(peek())) {
+                in->materials.push_back(ref(std::string(take().text())));
             }
         } else if (w == "override") {
             override_next = true;
@@ -393,8 +409,9 @@ void Parser::instgroup(bool incremental) {
     auto g = start<InstGroup>(ElementKind::instgroup, incremental, "an instgroup name");
     g->members.clear();  // an incremental instgroup replaces its member list
     while (!at_symbol("end")) {
-        if (at(Tok::string)) {
-            g->members.push_back(ref(unescape(take())));
+        if (at(Tok::string) || (at(Tok::symbol) && !is_reserved(peek().text()) && !at_symbol("merge") &&
+                                 !at_symbol("tag") && !at_symbol("data") && !at_symbol("attribute"))) {
+            g->members.push_back(ref(name("an instance name")));
             continue;
         }
         if (accept_symbol("merge")) g->merge = number("a merge distance");
@@ -424,8 +441,15 @@ void Parser::profile(ElementKind kind, bool incremental) {
     while (!at_symbol("end")) {
         const Token t = peek();
         if (t.is_number() && kind == ElementKind::spectrum) {
+            // wavelength value pairs
             Setting s = setting_of("sample", t.loc);
-            setting_args(s);
+            for (int i = 0; i < 2; ++i) {
+                Value v;
+                v.loc = peek().loc;
+                v.kind = ValueKind::number;
+                v.numbers.push_back(number(i ? "the value at this wavelength" : "a wavelength"));
+                s.args.push_back(std::move(v));
+            }
             p->settings.push_back(std::move(s));
             continue;
         }

@@ -219,7 +219,9 @@ void Parser::connection(Group& g) {
 }
 
 void Parser::approximation_technique(Approximation& a) {
-    bool one_param = a.target == "curve" || a.target == "trim" || a.target == "space curve";
+    // Curve-like targets take the one-parameter technique (`ctech`).
+    bool one_param = a.target == "curve" || a.target == "trim" || a.target == "space curve" ||
+                     a.target == "subdivision surface" || a.target == "ccmesh";
     bool any = false;
     for (;;) {
         const Token t = peek();
@@ -270,8 +272,13 @@ void Parser::approximation_technique(Approximation& a) {
     if (!any) fail_here("an approximation technique (parametric, regular parametric, spatial, curvature, length, ...)");
     if (at(Tok::integer)) {
         Setting s = setting_of("subdivisions", peek().loc);
-        setting_args(s);
-        if (s.args.size() != 2) fail_here("two subdivision levels (min max)");
+        for (int i = 0; i < 2; ++i) {
+            Value v;
+            v.loc = peek().loc;
+            v.kind = ValueKind::number;
+            v.numbers.push_back(static_cast<double>(integer("two subdivision levels (min max)")));
+            s.args.push_back(std::move(v));
+        }
         a.technique.push_back(std::move(s));
     }
     if (at_symbol("max") || at_symbol("samples")) {
@@ -383,7 +390,12 @@ void Parser::subdivision_surface(Object& o, Group& g) {
         if (p.vertices.size() < 3) fail_here("at least 3 vertex indices for the polygon");
         for (;;) {
             if (at(Tok::lbrace)) {
-                subdiv_details(p.details, 1);
+                // A { ... } block is kept as one entry, apart from creases and trims after it.
+                SubdivDetail block;
+                block.keyword = "{}";
+                block.loc = peek().loc;
+                subdiv_details(block.children, 1);
+                p.details.push_back(std::move(block));
             } else if (at_symbol("crease") || at_symbol("trim")) {
                 Token t = take();
                 SubdivDetail d;
@@ -485,18 +497,35 @@ void Parser::trilist(Object& o) {
         else if (s.key == "d") add = 6;
         else if (s.key == "d2") add = 9;
         else if (s.key == "b" || s.key == "m") {
-            setting_args(s);
-            uint32_t k = s.args.empty() ? 1 : static_cast<uint32_t>(s.args[0].numbers[0]);
-            if (k < 1 || k > 64) fail(a, "a count of 1..64");
-            add = (s.key == "b" ? 6 : 3) * k;
-        } else if (s.key == "t" || s.key == "u") {
-            setting_args(s);
-            if (s.args.empty()) fail_here("the dimensions of the texture or user vectors");
-            for (const auto& v : s.args) {
-                double d = v.numbers.empty() ? 0 : v.numbers[0];
-                if (d < 1 || d > 4) fail(a, "dimensions of 1..4");
-                add += static_cast<uint32_t>(d);
+            // An optional count of bump-basis pairs or motion vectors.
+            uint32_t k = 1;
+            if (at(Tok::integer)) {
+                Token c = peek();
+                int64_t v = integer("a count");
+                if (v < 1 || v > 64) fail(c, "a count of 1..64");
+                k = static_cast<uint32_t>(v);
+                Value val;
+                val.kind = ValueKind::number;
+                val.loc = c.loc;
+                val.numbers.push_back(static_cast<double>(v));
+                s.args.push_back(std::move(val));
             }
+            add = 3 * k;
+        } else if (s.key == "t" || s.key == "u") {
+            // One dimension (1..4) per texture or user vector.
+            while (at(Tok::integer)) {
+                Token c = peek();
+                int64_t v = integer("a dimension");
+                if (v < 1 || v > 4) fail(c, "a dimension of 1..4");
+                add += static_cast<uint32_t>(v);
+                Value val;
+                val.kind = ValueKind::number;
+                val.loc = c.loc;
+                val.numbers.push_back(static_cast<double>(v));
+                s.args.push_back(std::move(val));
+                if (s.args.size() > 16) fail_here("at most 16 texture or user vectors");
+            }
+            if (s.args.empty()) fail_here("the dimensions of the texture or user vectors");
         } else {
             fail(a, "a vertex attribute (n, d, d2, b, m, t, u) or 'triangle'");
         }
@@ -558,8 +587,14 @@ void Parser::hair(Object& o) {
         Setting s = setting_of(std::string(a.text()), a.loc);
         if (accept_symbol("n") || accept_symbol("radius")) {
         } else if (accept_symbol("m") || accept_symbol("t") || accept_symbol("u")) {
-            setting_args(s);
-            if (s.args.size() != 1) fail_here("a count");
+            Token c = peek();
+            int64_t v = integer("a count");
+            if (v < 1 || v > 64) fail(c, "a count of 1..64");
+            Value val;
+            val.kind = ValueKind::number;
+            val.loc = c.loc;
+            val.numbers.push_back(static_cast<double>(v));
+            s.args.push_back(std::move(val));
         } else {
             fail_here("n, m, t, radius or u");
         }

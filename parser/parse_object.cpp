@@ -94,7 +94,26 @@ bool Parser::object_flag(Object& o) {
 }
 
 void Parser::object(bool incremental) {
-    auto o = start<Object>(ElementKind::object, incremental, "an object name");
+    std::unique_ptr<Object> o;
+    if (ts_.peek2().kind == Tok::symbol && !incremental) {
+        // `object [name]`: an anonymous object starts with a flag or its body.
+        const Token& n = ts_.peek2();
+        static const char* starts[] = {"visible", "shadow", "shadowmap", "trace", "reflection", "refraction",
+                                       "transparency", "caustic", "globillum", "finalgather", "photonmap", "face",
+                                       "select", "hardware", "tagged", "tag", "data", "transform", "max", "ray",
+                                       "box", "motion", "samples", "shading", "volume", "attribute", "group",
+                                       "basis", "trilist", "hair", "file", "intersection", "end"};
+        bool anonymous = false;
+        for (const char* k : starts) anonymous = anonymous || n.is_symbol(k);
+        if (anonymous) {
+            Token kw = take();
+            current_block_ = "object";
+            o = std::make_unique<Object>();
+            o->name = "<anonymous object " + std::to_string(++anonymous_objects_) + ">";
+            o->loc = kw.loc;
+        }
+    }
+    if (!o) o = start<Object>(ElementKind::object, incremental, "an object name");
     if (incremental) {
         // An incremental object gets its geometry anew; flags keep their values.
         o->groups.clear();

@@ -45,6 +45,7 @@ private:
     void expect_symbol(std::string_view s);
     void expect_end(std::string_view block, std::string_view block2 = {});
     std::string name(const char* what);           // a quoted (or bare) name
+    static bool is_reserved(std::string_view word);  // keywords that are never bare names
     std::string scoped(const std::string& name) const;  // with the namespace prefix
     int64_t integer(const char* what);
     double number(const char* what);              // integer or floating
@@ -159,10 +160,12 @@ private:
     std::vector<std::string> namespaces_;
     Object* current_object_ = nullptr;
     std::vector<std::unique_ptr<Element>>* local_elements_ = nullptr;  // inside a phenomenon body
+    std::unordered_set<std::string> option_lists_seen_;  // shader-list options set in this definition
     std::string current_block_;      // the block being read, for error recovery ("object", ...)
     std::string last_named_shader_;
     std::unordered_map<std::string, uint32_t> material_index_;  // current object's polygon materials
-    uint32_t last_material_ = kNoMaterial;                      // for polygons that omit it  // the name given by the latest `shader` definition
+    uint32_t last_material_ = kNoMaterial;
+    uint32_t anonymous_objects_ = 0;                      // for polygons that omit it  // the name given by the latest `shader` definition
     // mi1 frame being read: its elements become members of a synthetic root instgroup.
     struct Mi1Frame {
         bool active = false;

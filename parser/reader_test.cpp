@@ -76,8 +76,8 @@ instance "i" "o" visible on shadow off caustic 1 trace off end instance)");
     ASSERT_TRUE(r.ok);
     const Instance* i = r.db.find_as<Instance>("i", ElementKind::instance);
     EXPECT_EQ(i->flags.visible, 2);
-    EXPECT_EQ(i->flags.shadow, 12);  // force off cast and receive
-    EXPECT_EQ(i->flags.caustic, 1 | (2 << 2));  // cast on, receive forced off
+    EXPECT_EQ(i->flags.shadow, 6);   // force cast off, receive on
+    EXPECT_EQ(i->flags.caustic, 1);  // the 4-bit value as written
     EXPECT_EQ(i->flags.trace, 1);
 }
 
@@ -197,6 +197,30 @@ TEST(Reader, IncludeSearchOrderAndCycles) {
         ASSERT_EQ(diags.error_count(), 1u);
         EXPECT_EQ(diags.all()[0].id, "include-cycle");
     }
+    fs::remove_all(dir);
+}
+
+TEST(Reader, MessagesInIncludedFilesShowTheIncludeChain) {
+    namespace fs = std::filesystem;
+    fs::path dir = fs::temp_directory_path() / ("mirage_chain_test_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    std::ofstream(dir / "inner.mi") << "options \"o\"\n  resolution x\nend options\n";
+    std::ofstream(dir / "middle.mi") << "# middle\n$include \"inner.mi\"\n";
+    std::ofstream(dir / "top.mi") << "verbose on\n\n$include \"middle.mi\"\n";
+    SourceFiles files;
+    Diagnostics diags(files);
+    std::ostringstream out;
+    diags.set_stream(&out);
+    Database db;
+    Reader r(db, files, diags, ReaderOptions{});
+    EXPECT_FALSE(r.read_file((dir / "top.mi").string()));
+    std::string d = dir.string();
+    std::string expected = "In file included from " + d + "/middle.mi:2:\n"
+                           "                 from " + d + "/top.mi:3:\n" +
+                           d + "/inner.mi:2:3: error: expected an option statement or 'end options', found 'resolution' [syntax]\n"
+                           " 2 |   resolution x\n"
+                           "   |   ^\n";
+    EXPECT_EQ(out.str(), expected);
     fs::remove_all(dir);
 }
 

@@ -102,6 +102,7 @@ Token TokenStream::lex() {
         if (t.kind == Tok::eof) {
             for (const auto& c : f.conditionals)
                 diags_.error(c.loc, "unterminated-conditional", "this conditional has no matching '$endif'");
+            f.conditionals.clear();
             if (stack_.size() == 1) return t;  // keep the last file open so locations stay valid
             stack_.pop_back();
             continue;

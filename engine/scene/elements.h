@@ -171,7 +171,7 @@ struct Light : Element {
 
     // Decided from which statements are present (see the language reference §0).
     LightType type() const {
-        if (has_direction && has_spread) return LightType::spot;
+        if (has_origin && has_direction && has_spread) return LightType::spot;
         if (has_direction) return LightType::directional;
         return LightType::point;
     }

@@ -12,7 +12,11 @@ struct Inherited {
     bool material_array = false;
     bool material_locked = false;  // an upper instance forced its material
     std::optional<LightList> lights, shadow_lights;
-    std::optional<Matrix4> motion;
+    // Motion: the world-to-local matrix at shutter close, composed like the static one from each
+    // instance's `motion transform` (or its static transform where it has none).
+    Matrix4 motion_w2l;
+    bool has_motion = false;
+    bool motion_off = false;
 };
 
 struct Walker {
@@ -90,10 +94,22 @@ struct Walker {
         }
         if (in.lights) inh.lights = in.lights;
         if (in.shadow_lights) inh.shadow_lights = in.shadow_lights;
-        if (in.motion_off) inh.motion.reset();
-        else if (in.motion_transform) inh.motion = in.motion_transform;
+        // A singular matrix is replaced by the identity for this instance only.
+        Matrix4 own = in.transform, unused;
+        if (!invert(own, unused)) {
+            diags.warning(in.loc, "singular-matrix", "instance \"" + in.name + "\" has a singular transform; using the identity");
+            own = Matrix4::identity();
+        }
+        Matrix4 own_motion = in.motion_transform ? *in.motion_transform : own;
+        if (in.motion_transform && !invert(own_motion, unused)) {
+            diags.warning(in.loc, "singular-matrix", "instance \"" + in.name + "\" has a singular motion transform; using its static transform");
+            own_motion = own;
+        }
+        inh.motion_w2l = multiply(parent.motion_w2l, own_motion);
+        inh.has_motion = parent.has_motion || in.motion_transform.has_value();
+        inh.motion_off = parent.motion_off || in.motion_off;
 
-        Matrix4 w2l = multiply(parent_w2l, in.transform);
+        Matrix4 w2l = multiply(parent_w2l, own);
         path.push_back(in.name);
         stack.push_back(&in);
         const Element* item = db.find(in.item);
@@ -140,13 +156,13 @@ struct Walker {
         p.instance = &in;
         p.item = &item;
         p.world_to_local = w2l;
-        if (!invert(w2l, p.local_to_world)) {
-            diags.warning(in.loc, "singular-matrix", "instance \"" + in.name +
-                                                         "\" has a singular transform; using the identity");
+        if (!invert(w2l, p.local_to_world)) {  // each factor is regular; only rounding can do this
+            diags.warning(in.loc, "singular-matrix", "the placement of instance \"" + in.name +
+                                                         "\" is singular; using the identity");
             p.world_to_local = Matrix4::identity();
             p.local_to_world = Matrix4::identity();
         }
-        p.motion_world_to_local = inh.motion;
+        if (inh.has_motion && !inh.motion_off) p.motion_world_to_local = inh.motion_w2l;
         p.materials = inh.materials;
         p.material_array = inh.material_array;
         p.lights = inh.lights;
@@ -159,8 +175,9 @@ struct Walker {
             f.shadowmap = boolean(i.shadowmap, o.flags.shadowmap);
             f.select = boolean(i.select, o.flags.select);
             f.hardware = boolean(i.hardware, o.flags.hardware);
-            // instance `trace on|off` forces reflection, refraction and finalgather.
-            uint8_t trace = i.trace == 2 ? 3 : i.trace == 1 ? 12 : 0;
+            // instance `trace on|off` forces reflection, refraction and finalgather; off keeps
+            // receiving, as `trace off` on an object does.
+            uint8_t trace = i.trace == 2 ? 3 : i.trace == 1 ? 6 : 0;
             f.shadow = mode(i.shadow, o.flags.shadow);
             f.reflection = mode(i.reflection ? i.reflection : trace, o.flags.reflection);
             f.refraction = mode(i.refraction ? i.refraction : trace, o.flags.refraction);

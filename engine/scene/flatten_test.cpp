@@ -180,6 +180,35 @@ TEST(Flatten, HiddenInstancesRemoveTheirSubtree) {
     EXPECT_TRUE(flat.objects.empty());
 }
 
+TEST(Flatten, MotionTransformsComposeDownTheTree) {
+    Scene s;
+    s.element<Options>("opt");
+    s.element<Camera>("cam");
+    s.element<Object>("o");
+    s.instance("cam_i", "cam", Matrix4{});
+    // The leaf moves from x = 1 (open) to x = 1.5 (close) inside a group placed at y = 5.
+    Instance& leaf = s.instance("o_i", "o", translate(-1, 0, 0));
+    leaf.motion_transform = translate(-1.5, 0, 0);
+    s.group("sub", {"o_i"});
+    s.instance("sub_i", "sub", translate(0, -5, 0));
+    s.group("root", {"cam_i", "sub_i"});
+    FlatScene flat;
+    ASSERT_TRUE(flatten(s.db, s.job(), FlattenPolicy{}, s.diags, flat));
+    ASSERT_TRUE(flat.objects[0].motion_world_to_local.has_value());
+    Matrix4 close_l2w;
+    ASSERT_TRUE(invert(*flat.objects[0].motion_world_to_local, close_l2w));
+    Vec3 open = transform_point({0, 0, 0}, flat.objects[0].local_to_world);
+    Vec3 close = transform_point({0, 0, 0}, close_l2w);
+    EXPECT_DOUBLE_EQ(open.x, 1);
+    EXPECT_DOUBLE_EQ(open.y, 5);
+    EXPECT_DOUBLE_EQ(close.x, 1.5);
+    EXPECT_DOUBLE_EQ(close.y, 5);
+    // `motion off` higher up switches motion off for the subtree.
+    s.db.find_as<Instance>("sub_i", ElementKind::instance)->motion_off = true;
+    ASSERT_TRUE(flatten(s.db, s.job(), FlattenPolicy{}, s.diags, flat));
+    EXPECT_FALSE(flat.objects[0].motion_world_to_local.has_value());
+}
+
 TEST(Flatten, SingularTransformWarnsAndUsesIdentity) {
     Scene s;
     s.element<Options>("opt");
