@@ -113,7 +113,11 @@ struct Binder {
                 if (v.kind == ValueKind::number && n == 1 && v.all_integers) return;  // 0/1 is accepted
                 return mismatch("on/off");
             case ParamType::integer:
-                if (v.kind == ValueKind::number && n == 1 && v.all_integers) return;
+                if (v.kind == ValueKind::number && n == 1 && v.all_integers) {
+                    if (v.numbers[0] < -2147483648.0 || v.numbers[0] > 2147483647.0)
+                        error(v.loc, "bad-number", "parameter \"" + where + "\" is a 32-bit integer; " + std::to_string(v.numbers[0]).substr(0, 24) + " does not fit");
+                    return;
+                }
                 if (v.kind == ValueKind::boolean) return;
                 return mismatch("one integer");
             case ParamType::scalar:

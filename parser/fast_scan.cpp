@@ -154,7 +154,7 @@ size_t FastScanner::vertices(Lexer& lx, const Token& start, uint32_t limit, cons
                              BulkVector<uint32_t>& out) {
     rewind(lx, start);
     const uint32_t stride = layout.stride();
-    uint32_t slots[64];
+    uint32_t slots[96];  // a layout has at most 85 slots
     size_t n = 0;
     for (;;) {
         skip_blank(lx);

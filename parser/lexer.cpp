@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 
 namespace mirage {
@@ -99,6 +100,9 @@ Token Lexer::next() {
             ++p_;
             const char* s = p_;
             if (end_ - p_ >= 13 && p_[12] == '`') {
+                // Raw bytes may include 0x0a: lines still count it.
+                for (const char* r = s; r < s + 12; ++r)
+                    if (*r == '\n') { ++line_; line_start_ = r + 1; }
                 p_ += 13;
                 return make(Tok::binary, s, s + 12, loc);
             }
@@ -178,8 +182,14 @@ Token Lexer::lex_string(SourceLocation loc) {
     bool escaped = false;
     for (;;) {
         const char* q = p_;
-        while (q < end_ && *q != '"' && *q != '\\' && *q != '\n') ++q;
+        while (q < end_ && *q != '"' && *q != '\\' && *q != '\n' && *q != '\0') ++q;
         p_ = q;
+        if (p_ < end_ && *p_ == '\0') {
+            diags_.error(loc, "syntax", "a NUL byte inside a quoted string");
+            while (p_ < end_ && *p_ != '"' && *p_ != '\n') ++p_;
+            if (p_ < end_ && *p_ == '"') ++p_;
+            return make(Tok::invalid, s - 1, p_, loc);
+        }
         if (p_ >= end_ || *p_ == '\n') {
             diags_.error(loc, "syntax", "unterminated string (missing closing \" before end of line)");
             Token t = make(Tok::invalid, s - 1, p_, loc);
@@ -214,7 +224,8 @@ bool Lexer::skip_to_directive_line() {
         // At a line start, skip indentation and look for '$'.
         const char* q = p_;
         while (q < end_ && (*q == ' ' || *q == '\t')) ++q;
-        if (q < end_ && *q == '$') {
+        // Only `$word` lines: skipped text such as "$ 12.50" is not lexed at all.
+        if (q + 1 < end_ && *q == '$' && is_ident_start(q[1])) {
             p_ = q;
             return true;
         }
@@ -274,11 +285,21 @@ double token_to_double(const Token& t) {
     double v = 0;
     auto r = std::from_chars(b, e, v);
     if (r.ec == std::errc::result_out_of_range) {
-        // Keep the sign of an overflow; underflow becomes zero.
+        // Overflow (an infinity, which callers reject) or underflow (zero), decided by the
+        // decimal exponent of the first significant digit.
         bool neg = *b == '-';
-        bool big = false;
-        for (const char* q = b; q < e; ++q)
-            if ((*q == 'e' || *q == 'E') && q + 1 < e) { big = q[1] != '-'; break; }
+        long magnitude = 0;
+        bool seen_digit = false, after_point = false;
+        const char* q = b;
+        for (; q < e && *q != 'e' && *q != 'E' && *q != 'd' && *q != 'D'; ++q) {
+            if (*q == '.') { after_point = true; continue; }
+            if (*q < '0' || *q > '9') continue;
+            if (!seen_digit && *q == '0') { if (after_point) --magnitude; continue; }
+            if (!seen_digit) seen_digit = true;
+            if (!after_point) ++magnitude;
+        }
+        if (q < e) magnitude += std::strtol(q + 1, nullptr, 10);
+        bool big = magnitude > 0;
         return big ? (neg ? -HUGE_VAL : HUGE_VAL) : (neg ? -0.0 : 0.0);
     }
     return v;

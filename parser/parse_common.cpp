@@ -160,7 +160,8 @@ void Parser::check_nesting(const Token& t) {
 // ---------------------------------------------------------------- values
 
 void Parser::value_into(Value& v, uint32_t depth) {
-    if (depth > options_.limits.max_nesting) check_nesting(peek());
+    (void)depth;
+    Nest nest(*this);
     const Token& t = peek();
     v.loc = t.loc;
     switch (t.kind) {
@@ -284,14 +285,16 @@ bool Parser::at_function() {
 ShaderCall Parser::function() {
     ShaderCall c;
     c.loc = peek().loc;
+    if (at(Tok::equals) && (ts_.peek2().is_symbol("shader") || ts_.peek2().is_symbol("incremental"))) {
+        Nest nest(*this);  // `= shader "n" "d" (...)` chains recurse through here
+        take();
+        bool inc = accept_symbol("incremental");
+        take();  // `shader`
+        named_shader(inc);
+        c.reference = last_named_shader_;
+        return c;
+    }
     if (accept(Tok::equals)) {
-        if (at_symbol("shader") || at_symbol("incremental")) {
-            bool inc = accept_symbol("incremental");
-            take();
-            named_shader(inc);
-            c.reference = last_named_shader_;
-            return c;
-        }
         c.reference = ref(name("a shader name after '='"));
         return c;
     }
@@ -527,7 +530,8 @@ bool Parser::command() {
     if (w == "set") {
         take();
         std::string k = name("a variable name");
-        std::string v = at(Tok::string) ? unescape(take()) : std::string();
+        // The optional value is looked for without running a directive that may follow.
+        std::string v = ts_.peek_kind_unresolved() == Tok::string ? unescape(take()) : std::string();
         ts_.set_variable(k, v);
         return true;
     }
@@ -640,19 +644,22 @@ void Parser::render_statement() {
     RenderJob job;
     job.loc = t.loc;
     job.dialect = RenderJob::Dialect::mi3;
+    SourceLocation root_loc = peek().loc;
     job.root = ref(name("the root instgroup name"));
+    SourceLocation camera_loc = peek().loc;
     job.camera_instance = ref(name("the camera instance name"));
+    SourceLocation options_loc = peek().loc;
     job.options = ref(name("the options name"));
-    auto check = [&](const std::string& n, ElementKind k, const char* what) {
+    auto check = [&](const std::string& n, ElementKind k, const char* what, const SourceLocation& at) {
         Element* e = db_.find(n);
-        if (!e) diags_.error(t.loc, "undefined-element", std::string("render names ") + what + " \"" + n + "\", which is not defined");
+        if (!e) diags_.error(at, "undefined-element", std::string("render names ") + what + " \"" + n + "\", which is not defined");
         else if (e->kind != k)
-            diags_.error(t.loc, "wrong-element", std::string("render names \"") + n + "\" as " + what + ", but it is a " +
-                                                     element_kind_name(e->kind));
+            diags_.error(at, "wrong-element", std::string("render names \"") + n + "\" as " + what + ", but it is a " +
+                                                  element_kind_name(e->kind));
         return e;
     };
-    check(job.root, ElementKind::instgroup, "the root instgroup");
-    if (Element* ci = check(job.camera_instance, ElementKind::instance, "the camera instance")) {
+    check(job.root, ElementKind::instgroup, "the root instgroup", root_loc);
+    if (Element* ci = check(job.camera_instance, ElementKind::instance, "the camera instance", camera_loc)) {
         if (ci->kind == ElementKind::instance) {
             auto* inst = static_cast<Instance*>(ci);
             Element* item = db_.find(inst->item);
@@ -661,12 +668,12 @@ void Parser::render_statement() {
                 if (cam->frame) job.frame = *cam->frame;
                 job.time = cam->frame_time;
             } else {
-                diags_.error(t.loc, "wrong-element", "render names instance \"" + job.camera_instance +
-                                                         "\" as the camera instance, but it does not instance a camera");
+                diags_.error(camera_loc, "wrong-element", "render names instance \"" + job.camera_instance +
+                                                              "\" as the camera instance, but it does not instance a camera");
             }
         }
     }
-    check(job.options, ElementKind::options, "the options");
+    check(job.options, ElementKind::options, "the options", options_loc);
     if (diags_.error_count() != errors_before) return;  // reported; nothing to render
     finish_render(job);
 }

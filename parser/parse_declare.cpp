@@ -43,7 +43,8 @@ ParamType Parser::simple_type() {
 }
 
 ParamDecl Parser::param_decl(uint32_t depth) {
-    if (depth > options_.limits.max_nesting) check_nesting(peek());
+    (void)depth;
+    Nest nest(*this);
     ParamDecl p;
     p.loc = peek().loc;
     if (accept_symbol("array")) {

@@ -328,7 +328,8 @@ Approximation Parser::approximation(bool object_level) {
 }
 
 void Parser::subdiv_details(std::vector<SubdivDetail>& out, uint32_t depth) {
-    if (depth > options_.limits.max_nesting) check_nesting(peek());
+    (void)depth;
+    Nest nest(*this);
     Token open = peek();
     expect(Tok::lbrace, "'{'");
     while (!accept(Tok::rbrace)) {
@@ -457,11 +458,13 @@ void Parser::ccmesh(Object& o, Group& g) {
             p.vertices.push_back(v < 0 ? 0 : static_cast<uint32_t>(v));
         }
         if (p.vertices.size() < 3) fail_here("at least 3 vertex indices for the ccmesh polygon");
-        if (accept_symbol("crease")) {
+        if (at_symbol("crease")) {
+            Token ct = take();
             while (at_number() && p.creases.size() < p.vertices.size()) p.creases.push_back(number("an edge sharpness"));
             if (p.creases.size() != p.vertices.size())
-                diags_.error(peek().loc, "count-mismatch", "ccmesh crease list needs one sharpness per edge (" +
-                                                               std::to_string(p.vertices.size()) + ")");
+                diags_.error(ct.loc, "count-mismatch", "ccmesh crease list needs one sharpness per edge (" +
+                                                           std::to_string(p.vertices.size()) + "), found " +
+                                                           std::to_string(p.creases.size()));
         }
         m.polygons.push_back(std::move(p));
     }
@@ -502,7 +505,10 @@ void Parser::trilist(Object& o) {
             if (at(Tok::integer)) {
                 Token c = peek();
                 int64_t v = integer("a count");
-                if (v < 1 || v > 64) fail(c, "a count of 1..64");
+                if (v < 1 || v > 64) {
+                    diags_.error(c.loc, "bad-value", "trilist '" + s.key + "' count must be 1..64, found " + describe(c));
+                    throw ParseError{};
+                }
                 k = static_cast<uint32_t>(v);
                 Value val;
                 val.kind = ValueKind::number;
@@ -516,7 +522,10 @@ void Parser::trilist(Object& o) {
             while (at(Tok::integer)) {
                 Token c = peek();
                 int64_t v = integer("a dimension");
-                if (v < 1 || v > 4) fail(c, "a dimension of 1..4");
+                if (v < 1 || v > 4) {
+                    diags_.error(c.loc, "bad-value", "trilist '" + s.key + "' dimensions must be 1..4, found " + describe(c));
+                    throw ParseError{};
+                }
                 add += static_cast<uint32_t>(v);
                 Value val;
                 val.kind = ValueKind::number;

@@ -113,7 +113,13 @@ void Parser::object(bool incremental) {
             o->loc = kw.loc;
         }
     }
+    SourceLocation keyword_loc = peek().loc;
     if (!o) o = start<Object>(ElementKind::object, incremental, "an object name");
+    if (frame_.active && !frame_.has_view) {
+        diags_.error(o->name.front() == '<' ? o->loc : keyword_loc, "syntax", "object \"" + o->name + "\" comes before the view of frame " +
+                                           std::to_string(frame_.number) + "; in a mi1 frame the view must come first");
+        throw ParseError{};
+    }
     if (incremental) {
         // An incremental object gets its geometry anew; flags keep their values.
         o->groups.clear();
@@ -195,7 +201,7 @@ uint32_t Parser::vertex_index(const Group& g, const char* what) {
 
 void Parser::vertices(Group& g) {
     bool first = true;
-    uint32_t slots[64];
+    uint32_t slots[96];  // the most a vertex can carry: 1 + 1 + 5 + 16 * 3 + 15 + 15 = 85
     while (at_symbol("v")) {
         if (!first && ts_.fast_ready()) {
             const uint32_t limit = static_cast<uint32_t>(std::min<size_t>(g.vectors.size(), UINT32_MAX));
@@ -222,8 +228,8 @@ void Parser::vertices(Group& g) {
             lay.deriv = static_cast<uint8_t>(k);
         }
         while (at_symbol("t")) {
-            take();
             if (lay.tex >= 16) fail_here("at most 16 texture references per vertex");
+            take();
             slots[n++] = vertex_index(g, "texture vector index");
             bool bump = at(Tok::integer);
             if (bump) {
@@ -236,14 +242,14 @@ void Parser::vertices(Group& g) {
             ++lay.tex;
         }
         while (at_symbol("m")) {
-            take();
             if (lay.motion >= 15) fail_here("at most 15 motion vectors per vertex");
+            take();
             slots[n++] = vertex_index(g, "motion vector index");
             ++lay.motion;
         }
         while (at_symbol("u")) {
-            take();
             if (lay.user >= 15) fail_here("at most 15 user vectors per vertex");
+            take();
             slots[n++] = vertex_index(g, "user vector index");
             ++lay.user;
         }

@@ -57,6 +57,19 @@ private:
     Matrix4 matrix(const char* what);
     uint64_t count(const char* what);             // a non-negative count within the limits
     void check_nesting(const Token& at);
+    // Counts nested values and inline shaders across all recursive productions. The outermost is
+    // level 0; a level past ReaderLimits::max_nesting reports [limit] instead of growing the stack.
+    struct Nest {
+        Parser& p;
+        explicit Nest(Parser& parser) : p(parser) {
+            if (++p.nesting_ > p.options_.limits.max_nesting + 1) {
+                --p.nesting_;  // the destructor will not run for a constructor that throws
+                p.check_nesting(p.peek());
+            }
+        }
+        ~Nest() { --p.nesting_; }
+    };
+    uint32_t nesting_ = 0;
 
     // ---- values and shader references (parse_common.cpp)
     Value value(uint32_t depth);

@@ -221,53 +221,50 @@ bool TokenStream::evaluate(const Token& t, std::string_view word, std::string_vi
 }
 
 void TokenStream::skip_inactive() {
-    // Inside an inactive branch: read only directive lines until the branch becomes active.
+    // Inside an inactive branch: read only directive lines until the branch becomes active. A
+    // loop, not recursion, however many branches and nested conditionals are skipped.
     Frame& f = stack_.back();
     while (!f.conditionals.empty() && !f.conditionals.back().active) {
         if (!f.lexer->skip_to_directive_line()) return;  // eof: lex() reports the open conditional
         Token t = f.lexer->next();
+        std::string_view args = f.lexer->rest_of_line();
         if (t.kind != Tok::directive) continue;
         std::string_view w = t.text();
         if (w == "ifdef" || w == "ifndef" || w == "ifeq" || w == "ifneq") {
-            f.lexer->rest_of_line();
+            if (f.conditionals.size() >= options_.limits.max_nesting) {
+                diags_.error(t.loc, "limit", "conditionals nested deeper than " + std::to_string(options_.limits.max_nesting));
+                continue;
+            }
             f.conditionals.push_back(Conditional{t.loc, false, true, false, false});
         } else if (w == "else" || w == "elseifdef" || w == "elseifndef" || w == "elseifeq" || w == "elseifneq" ||
                    w == "endif") {
-            directive(t);
-        } else {
-            f.lexer->rest_of_line();  // $include and friends are ignored in inactive branches
+            conditional(t, w, args);
         }
+        // $include and the other directives are ignored in inactive branches.
     }
 }
 
-void TokenStream::directive(const Token& t) {
+bool TokenStream::conditional(const Token& t, std::string_view w, std::string_view args) {
     Frame& f = stack_.back();
-    std::string_view w = t.text();
-    std::string_view args = f.lexer->rest_of_line();
-    if (w == "include") {
-        include(t, args);
-        return;
-    }
     if (w == "ifdef" || w == "ifndef" || w == "ifeq" || w == "ifneq") {
         bool parent = f.conditionals.empty() || f.conditionals.back().active;
         bool v = parent && evaluate(t, w, args);
         if (f.conditionals.size() >= options_.limits.max_nesting) {
             diags_.error(t.loc, "limit", "conditionals nested deeper than " + std::to_string(options_.limits.max_nesting));
-            return;
+            return true;
         }
         f.conditionals.push_back(Conditional{t.loc, v, v, parent, false});
-        if (!v) skip_inactive();
-        return;
+        return true;
     }
     if (w == "else" || w == "elseifdef" || w == "elseifndef" || w == "elseifeq" || w == "elseifneq") {
         if (f.conditionals.empty()) {
             diags_.error(t.loc, "unmatched-conditional", "'$" + std::string(w) + "' without a matching '$if'");
-            return;
+            return true;
         }
         Conditional& c = f.conditionals.back();
         if (c.seen_else) {
             diags_.error(t.loc, "unmatched-conditional", "'$" + std::string(w) + "' after '$else'");
-            return;
+            return true;
         }
         bool v = false;
         if (w == "else") {
@@ -278,15 +275,28 @@ void TokenStream::directive(const Token& t) {
         }
         c.active = v;
         c.taken = c.taken || v;
-        if (!v) skip_inactive();
-        return;
+        return true;
     }
     if (w == "endif") {
         if (f.conditionals.empty()) {
             diags_.error(t.loc, "unmatched-conditional", "'$endif' without a matching '$if'");
-            return;
+            return true;
         }
         f.conditionals.pop_back();
+        return true;
+    }
+    return false;
+}
+
+void TokenStream::directive(const Token& t) {
+    Frame& f = stack_.back();
+    std::string_view w = t.text();
+    std::string_view args = f.lexer->rest_of_line();
+    if (w == "include") {
+        include(t, args);
+        return;
+    }
+    if (conditional(t, w, args)) {
         if (!f.conditionals.empty() && !f.conditionals.back().active) skip_inactive();
         return;
     }

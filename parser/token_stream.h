@@ -29,6 +29,9 @@ public:
         return current_;
     }
     const Token& peek2();  // the token after peek()
+    // The kind of the next token without carrying out a pending directive (`set "k"` must not
+    // run the `$ifdef` on the next line before it has set k).
+    Tok peek_kind_unresolved() const { return current_.kind; }
     Token take();
     void advance() { take(); }
     // Fast paths (see fast_scan.h): usable when nothing was peeked beyond peek(). `scan` gets
@@ -80,6 +83,8 @@ private:
     std::string key_value(const std::string& key, bool& defined) const;
     bool push_file(const std::string& path, SourceLocation from);
     void skip_inactive();
+    // Updates the conditional stack for $if*/$else*/$endif; false for any other directive.
+    bool conditional(const Token& t, std::string_view word, std::string_view args);
 
     SourceFiles& files_;
     Diagnostics& diags_;

@@ -80,16 +80,16 @@ int main(int argc, char** argv) {
     mirage::FlattenPolicy policy;
     policy.unset_flags_on = unset_flags_on;
     std::string placements;
-    if (dump) {
-        options.on_render = [&](const mirage::RenderJob& job, mirage::Database& db) {
-            // Placements as they are when the job is rendered: later incremental changes must not
-            // alter an earlier frame.
-            mirage::FlatScene flat;
-            std::ostringstream os;
-            if (mirage::flatten(db, job, policy, diags, flat)) mirage::dump_flat_scene(job, flat, os);
-            placements += os.str();
-        };
-    }
+    // Each render job is placed when it is reached (both modes, so --parse-only also reports
+    // instance cycles and cameras outside the scene); --dump prints the placements as they are
+    // then: later incremental changes must not alter an earlier frame.
+    options.on_render = [&](const mirage::RenderJob& job, mirage::Database& db) {
+        mirage::FlatScene flat;
+        if (!mirage::flatten(db, job, policy, diags, flat) || !dump) return;
+        std::ostringstream os;
+        mirage::dump_flat_scene(job, flat, os);
+        placements += os.str();
+    };
     bool ok = true;
     for (const auto& f : files) {
         mirage::Database db;
