@@ -269,18 +269,15 @@ double token_to_double(const Token& t) {
     const char* e = t.begin + t.length;
     if (b < e && *b == '+') ++b;
     // Fortran-style 'd' exponents are accepted by mental ray: rewrite them for from_chars.
-    char tmp[64];
-    if (static_cast<size_t>(e - b) < sizeof tmp) {
-        bool has_d = false;
-        for (const char* q = b; q < e; ++q) has_d |= (*q == 'd' || *q == 'D');
-        if (has_d) {
-            size_t n = static_cast<size_t>(e - b);
-            std::memcpy(tmp, b, n);
-            for (size_t i = 0; i < n; ++i)
-                if (tmp[i] == 'd' || tmp[i] == 'D') tmp[i] = 'e';
-            b = tmp;
-            e = tmp + n;
-        }
+    std::string tmp;
+    bool has_d = false;
+    for (const char* q = b; q < e; ++q) has_d |= (*q == 'd' || *q == 'D');
+    if (has_d) {
+        tmp.assign(b, e);
+        for (char& c : tmp)
+            if (c == 'd' || c == 'D') c = 'e';
+        b = tmp.data();
+        e = tmp.data() + tmp.size();
     }
     double v = 0;
     auto r = std::from_chars(b, e, v);

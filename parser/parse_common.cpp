@@ -700,7 +700,7 @@ void Parser::registry() {
 }
 
 void Parser::namespace_block() {
-    if (namespaces_.size() >= options_.limits.max_nesting) check_nesting(peek());
+    if (namespaces_.size() > options_.limits.max_nesting) check_nesting(peek());
     namespaces_.push_back(name("a namespace name"));
 }
 
@@ -773,8 +773,7 @@ void Parser::insert(std::unique_ptr<Element> e) {
                        std::string(element_kind_name(e->kind)) + " \"" + e->name + "\" replaces the " +
                            element_kind_name(old->kind) + " of that name");
     if (frame_.active && (e->kind == ElementKind::object || e->kind == ElementKind::light))
-        if (std::find(frame_.members.begin(), frame_.members.end(), e->name) == frame_.members.end())
-            frame_.members.push_back(e->name);
+        if (frame_.member_set.insert(e->name).second) frame_.members.push_back(e->name);
     db_.insert(std::move(e));
 }
 

@@ -132,7 +132,7 @@ void Parser::skip_balanced(Tok open, Tok close) {
         }
         Token t = take();
         if (t.kind == open) {
-            if (++depth > options_.limits.max_nesting) check_nesting(t);
+            if (++depth > options_.limits.max_nesting + 1) check_nesting(t);
         }
         if (t.kind == close) --depth;
     }

@@ -29,7 +29,8 @@ void Parser::basis(Object& o) {
         b.type = Basis::Type::matrix;
         b.degree = degree();
         b.step = integer("the basis step size");
-        size_t want = static_cast<size_t>((b.degree + 1) * (b.degree + 1));
+        const int64_t d = std::clamp<int64_t>(b.degree, 1, 21);  // out of range was reported above
+        size_t want = static_cast<size_t>((d + 1) * (d + 1));
         while (at_number() && b.matrix.size() < want) b.matrix.push_back(number("a basis matrix value"));
         if (b.matrix.size() != want)
             diags_.error(t.loc, "count-mismatch",

@@ -186,7 +186,8 @@ private:
         SourceLocation loc;
         int64_t number = 0;
         double time = 0;
-        std::vector<std::string> members;
+        std::vector<std::string> members;             // objects and lights, in order
+        std::unordered_set<std::string> member_set;  // the same, for lookups
     } frame_;
 };
 

@@ -231,7 +231,7 @@ void TokenStream::skip_inactive() {
         if (t.kind != Tok::directive) continue;
         std::string_view w = t.text();
         if (w == "ifdef" || w == "ifndef" || w == "ifeq" || w == "ifneq") {
-            if (f.conditionals.size() >= options_.limits.max_nesting) {
+            if (f.conditionals.size() > options_.limits.max_nesting) {
                 diags_.error(t.loc, "limit", "conditionals nested deeper than " + std::to_string(options_.limits.max_nesting));
                 continue;
             }
@@ -249,7 +249,7 @@ bool TokenStream::conditional(const Token& t, std::string_view w, std::string_vi
     if (w == "ifdef" || w == "ifndef" || w == "ifeq" || w == "ifneq") {
         bool parent = f.conditionals.empty() || f.conditionals.back().active;
         bool v = parent && evaluate(t, w, args);
-        if (f.conditionals.size() >= options_.limits.max_nesting) {
+        if (f.conditionals.size() > options_.limits.max_nesting) {
             diags_.error(t.loc, "limit", "conditionals nested deeper than " + std::to_string(options_.limits.max_nesting));
             return true;
         }

@@ -108,8 +108,16 @@ std::string SourceFiles::line_text(const SourceLocation& loc) const {
     while (s > b && s[-1] != '\n') --s;
     const char* t = p;
     while (t < e && *t != '\n' && *t != '\r') ++t;
-    if (t - s > 400) return {};  // a binary or minified line: not worth echoing
-    return std::string(s, t);
+    if (t - s > 400) return {};  // a minified line: not worth echoing
+    std::string line(s, t);
+    size_t unprintable = 0;
+    for (char& c : line)
+        if (static_cast<unsigned char>(c) < 32 && c != '\t') {
+            c = '?';
+            ++unprintable;
+        }
+    if (unprintable > line.size() / 4) return {};  // binary data
+    return line;
 }
 
 }  // namespace mirage
