@@ -48,6 +48,18 @@ void FastScanner::skip_blank(Lexer& lx) {
 }
 
 size_t FastScanner::floats(Lexer& lx, const Token& start, float* out, size_t max, size_t group) {
+    return numbers(lx, start, max, group, [out](size_t i, float v) { out[i] = v; });
+}
+
+size_t FastScanner::vectors(Lexer& lx, const Token& start, Vec3f* out, size_t max) {
+    return numbers(lx, start, 3 * max, 3, [out](size_t i, float v) {
+        Vec3f& o = out[i / 3];
+        (i % 3 == 0 ? o.x : i % 3 == 1 ? o.y : o.z) = v;
+    }) / 3;
+}
+
+template <class Put>
+size_t FastScanner::numbers(Lexer& lx, const Token& start, size_t max, size_t group, Put&& put) {
     rewind(lx, start);
     size_t n = 0;
     Mark committed = mark(lx);
@@ -105,7 +117,7 @@ size_t FastScanner::floats(Lexer& lx, const Token& start, float* out, size_t max
             auto r = std::from_chars(b, q, v);
             if (r.ec != std::errc() || r.ptr != q || !std::isfinite(v)) break;
         }
-        out[n++] = static_cast<float>(v);
+        put(n++, static_cast<float>(v));
         lx.p_ = q;
         if (n % group == 0) committed = mark(lx);
     }
@@ -116,7 +128,7 @@ size_t FastScanner::floats(Lexer& lx, const Token& start, float* out, size_t max
     return n;
 }
 
-bool FastScanner::index(Lexer& lx, uint32_t limit, uint32_t& out) {
+inline bool FastScanner::index(Lexer& lx, uint32_t limit, uint32_t& out) {
     const char* q = lx.p_;
     const char* end = lx.end_;
     uint64_t v = 0;

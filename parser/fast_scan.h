@@ -18,6 +18,8 @@ class FastScanner {
 public:
     // Up to `max` numbers, in whole groups of `group`.
     static size_t floats(Lexer& lx, const Token& start, float* out, size_t max, size_t group);
+    // Up to `max` whole vectors (three numbers each).
+    static size_t vectors(Lexer& lx, const Token& start, Vec3f* out, size_t max);
     // Integers in [0, limit).
     static size_t indices(Lexer& lx, const Token& start, uint32_t limit, BulkVector<uint32_t>& out);
     // Whole vertices `v i [n j] [d a b [c [d e]]] {t k [b1 b2]} {m x} {u y}` whose layout equals
@@ -42,8 +44,9 @@ private:
         lx.line_ = m.line;
     }
     static void rewind(Lexer& lx, const Token& t);
+    template <class Put> static size_t numbers(Lexer& lx, const Token& start, size_t max, size_t group, Put&& put);
     static void skip_blank(Lexer& lx);
-    static bool index(Lexer& lx, uint32_t limit, uint32_t& out);
+    [[gnu::always_inline]] static inline bool index(Lexer& lx, uint32_t limit, uint32_t& out);
     static bool keyword(Lexer& lx, std::string_view w);
 };
 

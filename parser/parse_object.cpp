@@ -166,13 +166,16 @@ void Parser::vectors(Group& g) {
         }
         if (!t.is_number()) return;
         if (ts_.fast_ready()) {
-            // Whole triples straight from the buffer; anything the fast path will not take (a
-            // partial vector, an odd number) is left to the token path below, which reports it.
-            float buf[3 * 1024];
+            // Whole triples straight from the buffer into the table, 4096 vectors at a time;
+            // anything the fast path will not take (a partial vector, an odd number) is left to
+            // the token path below, which reports it.
+            constexpr size_t kChunk = 4096;
+            const size_t old = g.vectors.size();
+            g.vectors.resize(old + kChunk);
             size_t n = ts_.fast([&](Lexer& lx, const Token& start) {
-                return FastScanner::floats(lx, start, buf, sizeof buf / sizeof buf[0], 3);
+                return FastScanner::vectors(lx, start, g.vectors.data() + old, kChunk);
             });
-            for (size_t i = 0; i < n; i += 3) g.vectors.push_back(Vec3f{buf[i], buf[i + 1], buf[i + 2]});
+            g.vectors.resize(old + n);
             if (n) continue;
         }
         Vec3f v;
@@ -267,6 +270,10 @@ void Parser::vertices(Group& g) {
         if (first) {
             g.layout = lay;
             first = false;
+            // A lower bound on the vertex table: one vertex per position vector. Reserving it
+            // saves the first reallocations (each one copies and faults in the whole table).
+            size_t per_position = 1u + lay.normal + lay.tex * (lay.tex_bump ? 3u : 1u) + lay.motion + lay.user;
+            g.vertices.reserve(g.vectors.size() / per_position * lay.stride());
         } else if (!(lay == g.layout)) {
             diags_.error(vt.loc, "vertex-layout",
                          "vertex " + std::to_string(vertex) + " has references (" + std::to_string(lay.stride()) +
@@ -364,6 +371,13 @@ void Parser::group(Object& o) {
     last_material_ = kNoMaterial;
     vectors(g);
     vertices(g);
+    // Lower bounds for a mesh: about one polygon and three indices per vertex.
+    if (at_symbol("c") || at_symbol("p") || at_symbol("cp")) {
+        const size_t v = g.vertex_count();
+        g.polygons.reserve(v);
+        g.loop_ends.reserve(v);
+        g.indices.reserve(3 * v);
+    }
     while (!at_symbol("end")) {
         const Token& t = peek();
         if (t.kind != Tok::symbol) {
