@@ -1,7 +1,7 @@
 # tests/: the data-driven suites (golden dumps, malformed inputs, the shared corpus). Unit tests
 # live next to the code they test and are added by each folder's CMakeLists.txt.
 
-add_executable(scene_file_tests golden_test.cpp malformed_test.cpp corpus_test.cpp test_support.cpp)
+add_executable(scene_file_tests golden_test.cpp malformed_test.cpp corpus_test.cpp cli_test.cpp test_support.cpp)
 target_link_libraries(scene_file_tests PRIVATE mirage::parser GTest::gtest_main)
 target_compile_definitions(scene_file_tests PRIVATE
   MIRAGE_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

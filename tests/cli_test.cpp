@@ -1,0 +1,53 @@
+// The mirage command: exit codes and the two modes.
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+
+namespace mirage::test {
+namespace {
+
+const std::string kExample = std::string(MIRAGE_TESTS_DIR) + "/../examples/cornell_mi3.mi";
+const std::string kExampleMi1 = std::string(MIRAGE_TESTS_DIR) + "/../examples/cornell_mi1.mi";
+
+TEST(Cli, ParseOnlySucceedsOnTheExamples) {
+    EXPECT_EQ(run_mirage({"--parse-only", kExample, kExampleMi1}).exit_code, 0);
+}
+
+TEST(Cli, DumpPrintsTheDatabaseAndThePlacements) {
+    RunResult r = run_mirage({"--dump", kExample});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("camera \"cam\" tag"), std::string::npos);
+    EXPECT_NE(r.output.find("render 1 mi3 root \"root\" camera \"cam_i\" options \"opt\""), std::string::npos);
+    // The camera instance carries world->camera translate(0, 0, -3.9): the eye is at z = 3.9.
+    EXPECT_NE(r.output.find("camera_to_world 1 0 0 0  0 1 0 0  0 0 1 0  0 0 3.9 1"), std::string::npos) << r.output;
+}
+
+TEST(Cli, UsageErrorsExit2) {
+    EXPECT_EQ(run_mirage({}).exit_code, 2);
+    EXPECT_EQ(run_mirage({"--parse-only"}).exit_code, 2);
+    EXPECT_EQ(run_mirage({"--dump", kExample, kExampleMi1}).exit_code, 2);
+    EXPECT_EQ(run_mirage({"--no-such-option", kExample}).exit_code, 2);
+    EXPECT_EQ(run_mirage({"--parse-only", "--max-errors", "x", kExample}).exit_code, 2);
+}
+
+TEST(Cli, SceneErrorsExit1AndNameTheFile) {
+    RunResult r = run_mirage({"--parse-only", "/nonexistent/scene.mi"});
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.output.find("cannot read '/nonexistent/scene.mi'"), std::string::npos) << r.output;
+}
+
+TEST(Cli, VersionNamesTheLibraries) {
+    RunResult r = run_mirage({"--version"});
+    EXPECT_EQ(r.exit_code, 0);
+    EXPECT_NE(r.output.find("Embree 3."), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("OpenImageIO 2.4"), std::string::npos) << r.output;
+}
+
+TEST(Cli, IncludeFoldersAreRepeatable) {
+    const std::string dir = std::string(MIRAGE_TESTS_DIR) + "/golden";
+    RunResult r = run_mirage({"--parse-only", "-I", dir + "/include", "-I", "/nonexistent", dir + "/include.mi"});
+    EXPECT_NE(r.exit_code, 2) << r.output;
+}
+
+}  // namespace
+}  // namespace mirage::test
