@@ -208,13 +208,7 @@ bool Parser::option_item(Options& o, bool mi1_view) {
     if (mi1_view && first.is_symbol("transform")) {
         take();
         Setting s = setting_of("transform", first.loc);
-        for (int i = 0; i < 16; ++i) {
-            Value v;
-            v.loc = peek().loc;
-            v.kind = ValueKind::number;
-            v.numbers.push_back(number("16 numbers of the view transform"));
-            s.args.push_back(std::move(v));
-        }
+        for (int i = 0; i < 16; ++i) s.args.push_back(number_arg("16 numbers of the view transform"));
         o.settings.push_back(std::move(s));
         return true;
     }
@@ -412,11 +406,7 @@ void Parser::output_statement(Camera& c) {
         if (t.is_symbol("quality") || t.is_symbol("dpi")) {
             take();
             Setting s = setting_of(std::string(t.text()), t.loc);
-            Value v;
-            v.loc = peek().loc;
-            v.kind = ValueKind::number;
-            v.numbers.push_back(number("a number"));
-            s.args.push_back(std::move(v));
+            s.args.push_back(number_arg("a number"));
             out.params.push_back(std::move(s));
         } else if (t.is_symbol("even") || t.is_symbol("odd") || t.is_symbol("dod")) {
             take();

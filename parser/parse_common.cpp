@@ -121,6 +121,24 @@ bool Parser::boolean(const char* what) {
 
 bool Parser::optional_boolean(bool def) { return at_boolean() ? boolean("on or off") : def; }
 
+Value Parser::number_arg(const char* what) {
+    SourceLocation loc = peek().loc;
+    bool integral = at(Tok::integer);
+    return number_value(number(what), loc, integral);
+}
+
+Value Parser::integer_arg(const char* what) {
+    SourceLocation loc = peek().loc;
+    return number_value(static_cast<double>(integer(what)), loc, true);
+}
+
+void Parser::append_hex(std::vector<uint8_t>& out, const Token& b) {
+    if (out.size() + b.length / 2 > options_.limits.max_count) fail(b, "data within the size limit");
+    auto hex = [](char c) { return c <= '9' ? c - '0' : (c | 0x20) - 'a' + 10; };
+    for (uint32_t i = 0; i + 1 < b.length; i += 2)
+        out.push_back(static_cast<uint8_t>(hex(b.begin[i]) * 16 + hex(b.begin[i + 1])));
+}
+
 Vec3 Parser::vec3(const char* what) {
     Vec3 v;
     v.x = number(what);
@@ -351,12 +369,7 @@ void Parser::setting_args(Setting& s, std::initializer_list<std::string_view> wo
     for (;;) {
         const Token& t = peek();
         if (t.is_number()) {
-            Value v;
-            v.loc = t.loc;
-            v.kind = ValueKind::number;
-            v.all_integers = t.kind == Tok::integer;
-            v.numbers.push_back(number("a number"));
-            s.args.push_back(std::move(v));
+            s.args.push_back(number_arg("a number"));
         } else if (at_boolean()) {
             Value v;
             v.loc = t.loc;
@@ -736,14 +749,7 @@ void Parser::data_element(bool incremental) {
         Token ct = peek();
         uint64_t n = count("a data size in bytes");
         expect(Tok::lbracket, "'[' before the data bytes");
-        while (at(Tok::bytes)) {
-            Token b = take();
-            if (d->bytes.size() + b.length / 2 > options_.limits.max_count) fail(b, "data within the size limit");
-            for (uint32_t i = 0; i + 1 < b.length; i += 2) {
-                auto hex = [](char c) { return c <= '9' ? c - '0' : (c | 0x20) - 'a' + 10; };
-                d->bytes.push_back(static_cast<uint8_t>(hex(b.begin[i]) * 16 + hex(b.begin[i + 1])));
-            }
-        }
+        while (at(Tok::bytes)) append_hex(d->bytes, take());
         expect(Tok::rbracket, "']' after the data bytes");
         if (d->bytes.size() != n) {
             diags_.error(ct.loc, "count-mismatch",

@@ -226,14 +226,7 @@ void Parser::texture(bool incremental) {
         size();
         tex->source = Texture::Source::bytes;
         if (!at(Tok::bytes)) fail_here("the texture's pixel bytes ('0a1b...')");
-        while (at(Tok::bytes)) {
-            Token b = take();
-            if (tex->bytes.size() + b.length / 2 > options_.limits.max_count) fail(b, "texture data within the size limit");
-            for (uint32_t i = 0; i + 1 < b.length; i += 2) {
-                auto hex = [](char c) { return c <= '9' ? c - '0' : (c | 0x20) - 'a' + 10; };
-                tex->bytes.push_back(static_cast<uint8_t>(hex(b.begin[i]) * 16 + hex(b.begin[i + 1])));
-            }
-        }
+        while (at(Tok::bytes)) append_hex(tex->bytes, take());
     } else if (at_function()) {
         tex->source = Texture::Source::shader;
         tex->shaders = function_list();
@@ -443,13 +436,8 @@ void Parser::profile(ElementKind kind, bool incremental) {
         if (t.is_number() && kind == ElementKind::spectrum) {
             // wavelength value pairs
             Setting s = setting_of("sample", t.loc);
-            for (int i = 0; i < 2; ++i) {
-                Value v;
-                v.loc = peek().loc;
-                v.kind = ValueKind::number;
-                v.numbers.push_back(number(i ? "the value at this wavelength" : "a wavelength"));
-                s.args.push_back(std::move(v));
-            }
+            s.args.push_back(number_arg("a wavelength"));
+            s.args.push_back(number_arg("the value at this wavelength"));
             p->settings.push_back(std::move(s));
             continue;
         }

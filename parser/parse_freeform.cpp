@@ -229,14 +229,7 @@ void Parser::approximation_technique(Approximation& a) {
         if (t.kind != Tok::symbol) break;
         std::string_view w = t.text();
         Setting s = setting_of(std::string(w), t.loc);
-        auto num = [&](const char* what) {
-            Value v;
-            v.loc = peek().loc;
-            v.kind = ValueKind::number;
-            v.all_integers = at(Tok::integer);
-            v.numbers.push_back(number(what));
-            s.args.push_back(std::move(v));
-        };
+        auto num = [&](const char* what) { s.args.push_back(number_arg(what)); };
         if (w == "view" || w == "offscreen" || w == "any" || w == "tree" || w == "grid" || w == "delaunay" ||
             w == "implicit" || w == "nosmoothing") {
             take();
@@ -273,23 +266,13 @@ void Parser::approximation_technique(Approximation& a) {
     if (!any) fail_here("an approximation technique (parametric, regular parametric, spatial, curvature, length, ...)");
     if (at(Tok::integer)) {
         Setting s = setting_of("subdivisions", peek().loc);
-        for (int i = 0; i < 2; ++i) {
-            Value v;
-            v.loc = peek().loc;
-            v.kind = ValueKind::number;
-            v.numbers.push_back(static_cast<double>(integer("two subdivision levels (min max)")));
-            s.args.push_back(std::move(v));
-        }
+        for (int i = 0; i < 2; ++i) s.args.push_back(integer_arg("two subdivision levels (min max)"));
         a.technique.push_back(std::move(s));
     }
     if (at_symbol("max") || at_symbol("samples")) {
         Token t = take();
         Setting s = setting_of(std::string(t.text()), t.loc);
-        Value v;
-        v.loc = peek().loc;
-        v.kind = ValueKind::number;
-        v.numbers.push_back(static_cast<double>(integer("a count")));
-        s.args.push_back(std::move(v));
+        s.args.push_back(integer_arg("a count"));
         a.technique.push_back(std::move(s));
     }
 }
@@ -511,11 +494,7 @@ void Parser::trilist(Object& o) {
                     throw ParseError{};
                 }
                 k = static_cast<uint32_t>(v);
-                Value val;
-                val.kind = ValueKind::number;
-                val.loc = c.loc;
-                val.numbers.push_back(static_cast<double>(v));
-                s.args.push_back(std::move(val));
+                s.args.push_back(number_value(static_cast<double>(v), c.loc, true));
             }
             add = 3 * k;
         } else if (s.key == "t" || s.key == "u") {
@@ -528,11 +507,7 @@ void Parser::trilist(Object& o) {
                     throw ParseError{};
                 }
                 add += static_cast<uint32_t>(v);
-                Value val;
-                val.kind = ValueKind::number;
-                val.loc = c.loc;
-                val.numbers.push_back(static_cast<double>(v));
-                s.args.push_back(std::move(val));
+                s.args.push_back(number_value(static_cast<double>(v), c.loc, true));
                 if (s.args.size() > 16) fail_here("at most 16 texture or user vectors");
             }
             if (s.args.empty()) fail_here("the dimensions of the texture or user vectors");
@@ -600,11 +575,7 @@ void Parser::hair(Object& o) {
             Token c = peek();
             int64_t v = integer("a count");
             if (v < 1 || v > 64) fail(c, "a count of 1..64");
-            Value val;
-            val.kind = ValueKind::number;
-            val.loc = c.loc;
-            val.numbers.push_back(static_cast<double>(v));
-            s.args.push_back(std::move(val));
+            s.args.push_back(number_value(static_cast<double>(v), c.loc, true));
         } else {
             fail_here("n, m, t, radius or u");
         }

@@ -53,6 +53,9 @@ private:
     bool boolean(const char* what);
     bool at_boolean();
     bool optional_boolean(bool def);              // [b]: a boolean if present, else def
+    Value number_arg(const char* what);           // a number as a Value, with its location
+    Value integer_arg(const char* what);          // an integer as a Value
+    void append_hex(std::vector<uint8_t>& out, const Token& bytes);  // a '0a1b..' byte string
     Vec3 vec3(const char* what);
     Matrix4 matrix(const char* what);
     uint64_t count(const char* what);             // a non-negative count within the limits

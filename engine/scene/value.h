@@ -36,6 +36,16 @@ struct Value {
     std::vector<Parameter> fields;  // structure
 };
 
+// A one-number value, as the reader builds them for settings.
+inline Value number_value(double x, SourceLocation loc, bool integer) {
+    Value v;
+    v.kind = ValueKind::number;
+    v.loc = loc;
+    v.all_integers = integer;
+    v.numbers.push_back(x);
+    return v;
+}
+
 struct Parameter {
     std::string name;
     SourceLocation loc;
