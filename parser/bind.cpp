@@ -176,10 +176,15 @@ struct Binder {
             }
             return;
         }
-        for (const auto& p : c.params) {
-            const ParamDecl* pd = find_param(d->params, p.name);
+        check_params(c.params, *d, "shader");
+    }
+
+    // Each parameter must be declared, and its value must fit its declared type.
+    void check_params(const std::vector<Parameter>& params, const Declaration& d, const char* what) {
+        for (const auto& p : params) {
+            const ParamDecl* pd = find_param(d.params, p.name);
             if (!pd) {
-                error(p.loc, "unknown-parameter", "shader \"" + d->name + "\" has no parameter \"" + p.name + "\"");
+                error(p.loc, "unknown-parameter", std::string(what) + " \"" + d.name + "\" has no parameter \"" + p.name + "\"");
                 continue;
             }
             check_value(p.value, *pd, p.name);
@@ -231,14 +236,7 @@ struct Binder {
                           "data \"" + d.name + "\" uses data type \"" + d.reference + "\", which no 'declare data' defines");
                     break;
                 }
-                for (const auto& p : d.params) {
-                    const ParamDecl* pd = find_param(decl->params, p.name);
-                    if (!pd) {
-                        error(p.loc, "unknown-parameter", "data type \"" + decl->name + "\" has no parameter \"" + p.name + "\"");
-                        continue;
-                    }
-                    check_value(p.value, *pd, p.name);
-                }
+                check_params(d.params, *decl, "data type");
                 break;
             }
             default: break;

@@ -21,6 +21,15 @@ struct Matrix4 {
     bool operator==(const Matrix4&) const = default;
 };
 
+// The matrix that moves points by (x, y, z).
+inline Matrix4 translation(double x, double y, double z) {
+    Matrix4 m;
+    m(3, 0) = x;
+    m(3, 1) = y;
+    m(3, 2) = z;
+    return m;
+}
+
 // a * b: apply a, then b.
 Matrix4 multiply(const Matrix4& a, const Matrix4& b);
 // The inverse, or false if the matrix is singular (|det| below a relative epsilon).

@@ -5,20 +5,12 @@
 namespace mirage {
 namespace {
 
-Matrix4 translate(double x, double y, double z) {
-    Matrix4 m;
-    m(3, 0) = x;
-    m(3, 1) = y;
-    m(3, 2) = z;
-    return m;
-}
-
 TEST(Matrix, RowVectorConventionPutsTranslationInTheLastRow) {
-    Vec3 p = transform_point({1, 2, 3}, translate(10, 20, 30));
+    Vec3 p = transform_point({1, 2, 3}, translation(10, 20, 30));
     EXPECT_DOUBLE_EQ(p.x, 11);
     EXPECT_DOUBLE_EQ(p.y, 22);
     EXPECT_DOUBLE_EQ(p.z, 33);
-    Vec3 v = transform_vector({1, 2, 3}, translate(10, 20, 30));
+    Vec3 v = transform_vector({1, 2, 3}, translation(10, 20, 30));
     EXPECT_DOUBLE_EQ(v.x, 1);
 }
 
@@ -27,7 +19,7 @@ TEST(Matrix, MultiplyAppliesTheLeftMatrixFirst) {
     Matrix4 r;
     r(0, 0) = 0; r(0, 1) = 1;
     r(1, 0) = -1; r(1, 1) = 0;
-    Vec3 p = transform_point({1, 0, 0}, multiply(r, translate(5, 0, 0)));
+    Vec3 p = transform_point({1, 0, 0}, multiply(r, translation(5, 0, 0)));
     EXPECT_NEAR(p.x, 5, 1e-12);
     EXPECT_NEAR(p.y, 1, 1e-12);
 }

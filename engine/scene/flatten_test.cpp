@@ -6,14 +6,6 @@
 namespace mirage {
 namespace {
 
-Matrix4 translate(double x, double y, double z) {
-    Matrix4 m;
-    m(3, 0) = x;
-    m(3, 1) = y;
-    m(3, 2) = z;
-    return m;
-}
-
 struct Scene {
     SourceFiles files;
     Diagnostics diags{files};
@@ -58,10 +50,10 @@ TEST(Flatten, InstanceTransformIsWorldToObject) {
     s.element<Options>("opt");
     s.element<Camera>("cam");
     s.element<Object>("box");
-    // The camera sits at world z = +10: its instance carries the view matrix translate(0,0,-10).
-    s.instance("cam_i", "cam", translate(0, 0, -10));
-    // The box's origin is at world (1,2,3): the file carries the inverse, translate(-1,-2,-3).
-    s.instance("box_i", "box", translate(-1, -2, -3));
+    // The camera sits at world z = +10: its instance carries the view matrix translation(0,0,-10).
+    s.instance("cam_i", "cam", translation(0, 0, -10));
+    // The box's origin is at world (1,2,3): the file carries the inverse, translation(-1,-2,-3).
+    s.instance("box_i", "box", translation(-1, -2, -3));
     s.group("root", {"cam_i", "box_i"});
     FlatScene flat;
     ASSERT_TRUE(flatten(s.db, s.job(), FlattenPolicy{}, s.diags, flat));
@@ -85,11 +77,11 @@ TEST(Flatten, NestedInstancesCompose) {
     s.instance("cam_i", "cam", Matrix4{});
     // Group placed at world (10,0,0); leaf placed at (0,5,0) inside the group; a uniform scale 2
     // on the group: world = (p * 1 + (0,5,0)) * 2 + (10,0,0).
-    Matrix4 group_to_world = translate(10, 0, 0);
+    Matrix4 group_to_world = translation(10, 0, 0);
     group_to_world(0, 0) = group_to_world(1, 1) = group_to_world(2, 2) = 2;
     Matrix4 world_to_group;
     ASSERT_TRUE(invert(group_to_world, world_to_group));
-    s.instance("leaf_i", "leaf", translate(0, -5, 0));
+    s.instance("leaf_i", "leaf", translation(0, -5, 0));
     s.group("sub", {"leaf_i"});
     s.instance("sub_i", "sub", world_to_group);
     s.group("root", {"cam_i", "sub_i"});
@@ -187,10 +179,10 @@ TEST(Flatten, MotionTransformsComposeDownTheTree) {
     s.element<Object>("o");
     s.instance("cam_i", "cam", Matrix4{});
     // The leaf moves from x = 1 (open) to x = 1.5 (close) inside a group placed at y = 5.
-    Instance& leaf = s.instance("o_i", "o", translate(-1, 0, 0));
-    leaf.motion_transform = translate(-1.5, 0, 0);
+    Instance& leaf = s.instance("o_i", "o", translation(-1, 0, 0));
+    leaf.motion_transform = translation(-1.5, 0, 0);
     s.group("sub", {"o_i"});
-    s.instance("sub_i", "sub", translate(0, -5, 0));
+    s.instance("sub_i", "sub", translation(0, -5, 0));
     s.group("root", {"cam_i", "sub_i"});
     FlatScene flat;
     ASSERT_TRUE(flatten(s.db, s.job(), FlattenPolicy{}, s.diags, flat));
