@@ -176,7 +176,7 @@ bool Parser::option_item(Options& o, bool mi1_view) {
     const Token first = peek();
     if (first.kind == Tok::string) {
         // "string option" value: the last one of a name wins.
-        Parameter p = parameter(0);
+        Parameter p = parameter();
         auto it = std::find_if(o.string_options.begin(), o.string_options.end(),
                                [&](const Parameter& q) { return q.name == p.name; });
         if (it != o.string_options.end()) *it = std::move(p);
@@ -291,7 +291,7 @@ bool Parser::option_item(Options& o, bool mi1_view) {
                     v.kind = ValueKind::string;
                     v.text = unescape(take());
                 } else if (alt == "[s]" && t.kind == Tok::lbracket) {
-                    value_into(v, 0);
+                    value_into(v);
                 } else if (alt.size() > 3 && alt.substr(0, 2) == "k(" && t.kind == Tok::symbol &&
                            keyword_in(alt.substr(2, alt.size() - 3), t.text())) {
                     v.kind = ValueKind::string;

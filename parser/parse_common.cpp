@@ -177,8 +177,7 @@ void Parser::check_nesting(const Token& t) {
 
 // ---------------------------------------------------------------- values
 
-void Parser::value_into(Value& v, uint32_t depth) {
-    (void)depth;
+void Parser::value_into(Value& v) {
     Nest nest(*this);
     const Token& t = peek();
     v.loc = t.loc;
@@ -235,7 +234,7 @@ void Parser::value_into(Value& v, uint32_t depth) {
             if (accept(Tok::rbracket)) return;
             for (;;) {
                 v.elements.emplace_back();
-                value_into(v.elements.back(), depth + 1);
+                value_into(v.elements.back());
                 if (accept(Tok::comma)) {
                     if (accept(Tok::rbracket)) return;  // trailing comma
                     continue;
@@ -251,7 +250,7 @@ void Parser::value_into(Value& v, uint32_t depth) {
             v.kind = ValueKind::structure;
             if (accept(Tok::rbrace)) return;
             for (;;) {
-                v.fields.push_back(parameter(depth + 1));
+                v.fields.push_back(parameter());
                 if (accept(Tok::comma)) {
                     if (accept(Tok::rbrace)) return;
                     continue;
@@ -264,28 +263,28 @@ void Parser::value_into(Value& v, uint32_t depth) {
     }
 }
 
-Value Parser::value(uint32_t depth) {
+Value Parser::value() {
     Value v;
-    value_into(v, depth);
+    value_into(v);
     return v;
 }
 
-Parameter Parser::parameter(uint32_t depth) {
+Parameter Parser::parameter() {
     Parameter p;
     p.loc = peek().loc;
     if (!at(Tok::string)) fail_here("a parameter name in quotes");
     p.name = unescape(take());
     if (accept_symbol("colorprofile")) p.colorprofile = name("a colour profile name");
-    value_into(p.value, depth);
+    value_into(p.value);
     return p;
 }
 
-std::vector<Parameter> Parser::parameter_list(uint32_t depth) {
+std::vector<Parameter> Parser::parameter_list() {
     std::vector<Parameter> out;
     expect(Tok::lparen, "'('");
     if (accept(Tok::rparen)) return out;
     for (;;) {
-        out.push_back(parameter(depth));
+        out.push_back(parameter());
         if (accept(Tok::comma)) {
             if (accept(Tok::rparen)) return out;  // trailing comma
             continue;
@@ -318,7 +317,7 @@ ShaderCall Parser::function() {
     }
     if (!at(Tok::string)) fail_here("a shader: \"declaration\" (parameters) or = \"named shader\"");
     c.declaration = unescape(take());
-    c.params = parameter_list(0);
+    c.params = parameter_list();
     return c;
 }
 
@@ -348,7 +347,7 @@ Attribute Parser::attribute() {
         if (accept_symbol("texture")) a.type += " texture";
     }
     a.name = name("an attribute name");
-    a.value = value(0);
+    a.value = value();
     return a;
 }
 
@@ -761,7 +760,7 @@ void Parser::data_element(bool incremental) {
         d->reference = name("a data size, a file name or a declared data type");
         if (at(Tok::lparen)) {
             d->source = UserData::Source::declared;
-            d->params = parameter_list(0);
+            d->params = parameter_list();
         } else {
             d->source = UserData::Source::file;
         }

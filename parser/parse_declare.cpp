@@ -42,14 +42,13 @@ ParamType Parser::simple_type() {
               "color texture, light, material, geometry, data, lightprofile, struct, array)");
 }
 
-ParamDecl Parser::param_decl(uint32_t depth) {
-    (void)depth;
+ParamDecl Parser::param_decl() {
     Nest nest(*this);
     ParamDecl p;
     p.loc = peek().loc;
     if (accept_symbol("array")) {
         p.type = ParamType::array;
-        p.members.push_back(param_decl(depth + 1));
+        p.members.push_back(param_decl());
         p.name = p.members.back().name;
         p.loc = p.members.back().loc;
         return p;
@@ -60,7 +59,7 @@ ParamDecl Parser::param_decl(uint32_t depth) {
         p.name = name("a struct parameter name");
         expect(Tok::lbrace, "'{' to open the struct members");
         while (!accept(Tok::rbrace)) {
-            p.members.push_back(param_decl(depth + 1));
+            p.members.push_back(param_decl());
             if (!accept(Tok::comma) && !at(Tok::rbrace)) fail_here("',' or '}' after a struct member");
         }
         return p;
@@ -71,7 +70,7 @@ ParamDecl Parser::param_decl(uint32_t depth) {
     p.name = unescape(take());
     if (accept_symbol("default")) {
         p.has_default = true;
-        value_into(p.default_value, depth + 1);
+        value_into(p.default_value);
     }
     return p;
 }
@@ -235,7 +234,7 @@ void Parser::declare() {
         d->result.type = ParamType::structure;
         expect(Tok::lbrace, "'{' to open the result struct");
         while (!accept(Tok::rbrace)) {
-            d->result.members.push_back(param_decl(1));
+            d->result.members.push_back(param_decl());
             if (!accept(Tok::comma) && !at(Tok::rbrace)) fail_here("',' or '}' after a result member");
         }
     } else if (at_param_type()) {
@@ -246,7 +245,7 @@ void Parser::declare() {
     d->name = unescape(take());
     expect(Tok::lparen, "'(' to open the parameter list");
     while (!accept(Tok::rparen)) {
-        d->params.push_back(param_decl(0));
+        d->params.push_back(param_decl());
         if (!accept(Tok::comma) && !at(Tok::rparen)) fail_here("',' or ')' after a parameter declaration");
     }
     if (old_style) {

@@ -296,7 +296,7 @@ void Parser::instance(bool incremental) {
     };
     while (!at_symbol("end")) {
         if (at(Tok::lparen)) {
-            in->params = parameter_list(0);
+            in->params = parameter_list();
             continue;
         }
         const Token t = peek();

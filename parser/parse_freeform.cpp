@@ -311,8 +311,7 @@ Approximation Parser::approximation(bool object_level) {
     return a;
 }
 
-void Parser::subdiv_details(std::vector<SubdivDetail>& out, uint32_t depth) {
-    (void)depth;
+void Parser::subdiv_details(std::vector<SubdivDetail>& out) {
     Nest nest(*this);
     Token open = peek();
     expect(Tok::lbrace, "'{'");
@@ -327,7 +326,7 @@ void Parser::subdiv_details(std::vector<SubdivDetail>& out, uint32_t depth) {
             Setting s = setting_of("child", t.loc);
             setting_args(s);
             d.args = std::move(s.args);
-            subdiv_details(d.children, depth + 1);
+            subdiv_details(d.children);
         } else if (d.keyword == "material" || d.keyword == "detail" || d.keyword == "crease" || d.keyword == "trim") {
             Setting s = setting_of(d.keyword, t.loc);
             setting_args(s);
@@ -379,7 +378,7 @@ void Parser::subdivision_surface(Object& o, Group& g) {
                 SubdivDetail block;
                 block.keyword = "{}";
                 block.loc = peek().loc;
-                subdiv_details(block.children, 1);
+                subdiv_details(block.children);
                 p.details.push_back(std::move(block));
             } else if (at_symbol("crease") || at_symbol("trim")) {
                 Token t = take();

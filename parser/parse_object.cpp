@@ -43,7 +43,7 @@ bool Parser::object_flag(Object& o) {
             Setting s = setting_of("finalgather file", t.loc);
             if (at(Tok::lbracket)) {
                 Value v;
-                value_into(v, 0);
+                value_into(v);
                 s.args.push_back(std::move(v));
             } else {
                 setting_args(s, {"off"});

@@ -75,10 +75,10 @@ private:
     uint32_t nesting_ = 0;
 
     // ---- values and shader references (parse_common.cpp)
-    Value value(uint32_t depth);
-    void value_into(Value& v, uint32_t depth);
-    std::vector<Parameter> parameter_list(uint32_t depth);  // ( p, p, ... )
-    Parameter parameter(uint32_t depth);
+    Value value();
+    void value_into(Value& v);
+    std::vector<Parameter> parameter_list();  // ( p, p, ... )
+    Parameter parameter();
     ShaderCall function();                        // "decl" (...) | = "name" | = shader "n" "decl" (...)
     bool at_function();
     ShaderList function_list();                   // one or more
@@ -108,7 +108,7 @@ private:
     // parse_declare.cpp
     void declare();
     void declare_old_style(Declaration& d);
-    ParamDecl param_decl(uint32_t depth);
+    ParamDecl param_decl();
     bool at_param_type();
     ParamType simple_type();
     bool declare_requirement(Declaration& d);
@@ -161,7 +161,7 @@ private:
     Approximation approximation(bool object_level);
     void approximation_technique(Approximation& a);
     void subdivision_surface(Object& o, Group& g);
-    void subdiv_details(std::vector<SubdivDetail>& out, uint32_t depth);
+    void subdiv_details(std::vector<SubdivDetail>& out);
     void ccmesh(Object& o, Group& g);
     void trilist(Object& o);
     void hair(Object& o);
