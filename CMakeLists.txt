@@ -31,6 +31,7 @@ if(MIRAGE_BUILD_TESTS)
 endif()
 
 add_subdirectory(engine)
+add_subdirectory(shaderapi)
 add_subdirectory(parser)
 add_subdirectory(apps)
 if(MIRAGE_FUZZ)
