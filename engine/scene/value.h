@@ -36,6 +36,13 @@ struct Value {
     std::vector<Parameter> fields;  // structure
 };
 
+struct Parameter {
+    std::string name;
+    SourceLocation loc;
+    std::string colorprofile;  // `"p" colorprofile "x" 1 1 1`
+    Value value;
+};
+
 // A one-number value, as the reader builds them for settings.
 inline Value number_value(double x, SourceLocation loc, bool integer) {
     Value v;
@@ -45,13 +52,6 @@ inline Value number_value(double x, SourceLocation loc, bool integer) {
     v.numbers.push_back(x);
     return v;
 }
-
-struct Parameter {
-    std::string name;
-    SourceLocation loc;
-    std::string colorprofile;  // `"p" colorprofile "x" 1 1 1`
-    Value value;
-};
 
 // A shader reference as it appears in a material, light, camera, ... slot: either an anonymous
 // call `"decl" (params)` or a reference `= "named shader"`.
