@@ -1,5 +1,7 @@
 #include "token_stream.h"
 
+#include "engine/core/search_path.h"
+
 #include <cstdlib>
 #include <filesystem>
 #include <unistd.h>
@@ -364,16 +366,7 @@ void TokenStream::include(const Token& t, std::string_view args) {
         if (!angle) dirs.push_back(stack_.back().dir);
         for (const auto& d : options_.include_dirs) dirs.push_back(d);
         if (options_.use_env_include_path) {
-            if (const char* env = std::getenv("MI_RAY_INCPATH")) {
-                std::string s = env;
-                size_t i = 0;
-                while (i <= s.size()) {
-                    size_t j = s.find(':', i);
-                    if (j == std::string::npos) j = s.size();
-                    if (j > i) dirs.push_back(s.substr(i, j - i));
-                    i = j + 1;
-                }
-            }
+            for (auto& d : folders_from_environment("MI_RAY_INCPATH")) dirs.push_back(std::move(d));
         }
         if (!options_.builtin_include_dir.empty()) dirs.push_back(options_.builtin_include_dir);
         for (const auto& d : dirs) tried.push_back((fs::path(d) / name).string());

@@ -1,5 +1,7 @@
 #include "shader_library.h"
 
+#include "engine/core/search_path.h"
+
 #include <dlfcn.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -90,19 +92,8 @@ std::vector<std::string> ShaderLibraries::candidates(const std::string& name, co
     if (!search.scene_dir.empty()) add(join(search.scene_dir, rel));
     for (const std::string& d : search.dirs)
         if (!d.empty()) add(join(d, rel));
-    if (search.use_environment) {
-        if (const char* env = std::getenv("MI_LIBRARY_PATH")) {
-            std::string s = env;
-            size_t start = 0;
-            while (start <= s.size()) {
-                size_t colon = s.find(':', start);
-                if (colon == std::string::npos) colon = s.size();
-                std::string d = s.substr(start, colon - start);
-                if (!d.empty()) add(join(d, rel));
-                start = colon + 1;
-            }
-        }
-    }
+    if (search.use_environment)
+        for (const std::string& d : folders_from_environment("MI_LIBRARY_PATH")) add(join(d, rel));
     if (!search.shader_dir.empty()) add(join(search.shader_dir, rel));
     return out;
 }
