@@ -295,7 +295,10 @@ double token_to_double(const Token& t) {
             if (!seen_digit) seen_digit = true;
             if (!after_point) ++magnitude;
         }
-        if (q < e) magnitude += std::strtol(q + 1, nullptr, 10);
+        if (q < e) {  // the exponent saturates in strtol; clamp it so the sum cannot overflow
+            long x = std::strtol(q + 1, nullptr, 10);
+            magnitude += x > 1000000000L ? 1000000000L : x < -1000000000L ? -1000000000L : x;
+        }
         bool big = magnitude > 0;
         return big ? (neg ? -HUGE_VAL : HUGE_VAL) : (neg ? -0.0 : 0.0);
     }

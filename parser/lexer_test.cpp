@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace mirage {
 namespace {
 
@@ -39,6 +41,16 @@ TEST(Lexer, NumbersInEveryWrittenForm) {
     EXPECT_EQ(v, 7);
     EXPECT_EQ(l.tokens[8].kind, Tok::integer);
     EXPECT_EQ(l.diags.error_count(), 0u);
+}
+
+TEST(Lexer, OutOfRangeNumbersOverflowToInfinityAndUnderflowToZero) {
+    Lexed l("1e400 -1e400 1e-400 1e99999999999999999999 1e-99999999999999999999 " + std::string(400, '9'));
+    EXPECT_EQ(token_to_double(l.tokens[0]), HUGE_VAL);
+    EXPECT_EQ(token_to_double(l.tokens[1]), -HUGE_VAL);
+    EXPECT_EQ(token_to_double(l.tokens[2]), 0.0);
+    EXPECT_EQ(token_to_double(l.tokens[3]), HUGE_VAL);  // a saturating exponent must not overflow
+    EXPECT_EQ(token_to_double(l.tokens[4]), 0.0);
+    EXPECT_EQ(token_to_double(l.tokens[5]), HUGE_VAL);
 }
 
 TEST(Lexer, LocationsAreLineAndByteColumn) {
