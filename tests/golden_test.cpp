@@ -29,19 +29,10 @@ TEST_P(Golden, DumpMatches) {
     EXPECT_EQ(read_text(expected_path), text) << "dump of " << mi << " differs from " << expected_path;
 }
 
-std::vector<std::string> golden_names() {
-    std::vector<std::string> names;
-    for (const auto& f : files_in(kDir, ".mi")) names.push_back(std::filesystem::path(f).stem().string());
-    return names;
-}
+std::vector<std::string> golden_names() { return scene_names(kDir); }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Golden, ::testing::ValuesIn(golden_names()),
-                         [](const auto& param_info) {
-                             std::string n = param_info.param;
-                             for (char& c : n)
-                                 if (!isalnum(static_cast<unsigned char>(c))) c = '_';
-                             return n;
-                         });
+                         [](const auto& param_info) { return test_name(param_info.param); });
 
 TEST(GoldenSuite, HasOneCasePerStatementFamily) { EXPECT_GE(golden_names().size(), 20u); }
 

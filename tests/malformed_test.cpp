@@ -65,19 +65,10 @@ TEST_P(Malformed, ReportsTheFirstErrorAndExits1) {
     EXPECT_NE(r.output.find(mi + ":"), std::string::npos) << "the message must name the file:\n" << r.output;
 }
 
-std::vector<std::string> malformed_names() {
-    std::vector<std::string> names;
-    for (const auto& f : files_in(kDir, ".mi")) names.push_back(std::filesystem::path(f).stem().string());
-    return names;
-}
+std::vector<std::string> malformed_names() { return scene_names(kDir); }
 
 INSTANTIATE_TEST_SUITE_P(Inputs, Malformed, ::testing::ValuesIn(malformed_names()),
-                         [](const auto& param_info) {
-                             std::string n = param_info.param;
-                             for (char& c : n)
-                                 if (!isalnum(static_cast<unsigned char>(c))) c = '_';
-                             return n;
-                         });
+                         [](const auto& param_info) { return test_name(param_info.param); });
 
 TEST(MalformedSuite, HasAtLeastSixtyInputs) { EXPECT_GE(malformed_names().size(), 60u); }
 

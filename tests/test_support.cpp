@@ -75,6 +75,18 @@ std::vector<std::string> files_in(const std::string& dir, const std::string& ext
     return out;
 }
 
+std::vector<std::string> scene_names(const std::string& dir) {
+    std::vector<std::string> names;
+    for (const auto& f : files_in(dir, ".mi")) names.push_back(std::filesystem::path(f).stem().string());
+    return names;
+}
+
+std::string test_name(std::string stem) {
+    for (char& c : stem)
+        if (!isalnum(static_cast<unsigned char>(c))) c = '_';
+    return stem;
+}
+
 std::string read_text(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     std::ostringstream os;

@@ -26,6 +26,10 @@ struct RunResult {
 RunResult run_mirage(const std::vector<std::string>& args);
 
 std::vector<std::string> files_in(const std::string& dir, const std::string& extension);
+// The stems of the .mi files in `dir`, sorted: the cases of a data-driven suite.
+std::vector<std::string> scene_names(const std::string& dir);
+// A case name as GoogleTest accepts it (letters, digits and '_').
+std::string test_name(std::string stem);
 std::string read_text(const std::string& path);
 void write_text(const std::string& path, const std::string& text);
 
