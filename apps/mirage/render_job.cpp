@@ -115,7 +115,7 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
 
     RenderSettings settings;
     settings.threads = threads;
-    settings.samples_max = options.samples_max;
+    settings.samples_min = settings.samples_max = options.samples_max;
     std::copy(options.region, options.region + 4, settings.region);
     Renderer renderer(runtime, scene, camera, settings);
     runtime.set_trace_hooks(renderer.hooks());
@@ -136,15 +136,14 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
     runtime.exit_shaders(main_ctx);
 
     const RenderStats& st = renderer.stats();
-    const double rays = double(st.eye_rays + st.shadow_rays + st.reflection_rays + st.refraction_rays +
-                               st.transparent_rays + st.probe_rays);
+    const double rays = double(st.rays());
     if (!options.quiet && options.verbosity >= 5)
         std::cerr << "mirage: progress: 100% rendered, " << rays / std::max(st.seconds, 1e-9) / 1e6
                   << " million rays per second\n";
     if (!options.quiet && options.verbosity >= 2)
         std::cerr << "mirage: rendered " << image.width << "x" << image.height << ", "
                   << double(st.samples) / std::max(1.0, double(image.width) * image.height)
-                  << " samples/pixel (at most " << renderer.samples_per_pixel_side() * renderer.samples_per_pixel_side()
+                  << " samples/pixel (at most " << renderer.max_samples_per_pixel()
                   << ") in "
                   << st.seconds << " s on " << threads << " thread(s): " << st.eye_rays << " eye, " << st.shadow_rays
                   << " shadow, " << st.reflection_rays << " reflection, " << st.refraction_rays << " refraction, "

@@ -3,7 +3,9 @@ add_library(mirage_render STATIC
   camera_model.cpp
   embree_scene.cpp
   image.cpp
+  pixel_sampler.cpp
   renderer.cpp
+  tracer.cpp
   triangulate.cpp
 )
 add_library(mirage::render ALIAS mirage_render)

@@ -1,40 +1,32 @@
 // The renderer: one render job's image, ray traced with Embree and shaded by the plugin shaders.
 //
-// render() splits the (region of the) image into tiles on a oneTBB arena of `threads` workers.
-// Each pixel takes a stratified grid of 4^level samples (jittered by a hash of pixel, level and
-// sample index, box-filtered), refined adaptively from mental ray's `samples min` to `max` while
-// the samples differ by more than the options' `contrast`; the image depends only on the scene
-// and the options, never on the thread count. A sample starts a fresh state; the
-// lens shader (if any) or the renderer shoots the eye ray; hits call the material's shader;
-// rays that leave the scene get the environment. The renderer is the TraceHooks of the shader
-// runtime: every mi_trace_* call from a shader lands here.
-//
-// Shadows: a shadow ray from the shaded point toward the light sample meets occluders in order;
-// at each the material's shadow shader (if any) filters the light colour, an occluder without
-// one blocks it.
+// render() splits the (region of the) image into tiles on a oneTBB arena of `threads` workers;
+// each tile's pixels are sampled by the PixelSampler (pixel_sampler.h), whose rays the Tracer
+// (tracer.h) follows. The image depends only on the scene and the options, never on the thread
+// count. A crash in a shader stops the render with a report; the pixels done are kept.
 #pragma once
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "engine/host/shader_runtime.h"
 #include "engine/render/camera_model.h"
 #include "engine/render/embree_scene.h"
 #include "engine/render/image.h"
+#include "engine/render/render_worker.h"
 
 namespace mirage {
 
 struct RenderSettings {
     int threads = 0;            // 0: all cores
-    int samples_max = -1000;    // override of `samples min max` (the max); -1000: the options'
+    int samples_min = -1000;    // overrides of `samples min max`; -1000: the options'
+    int samples_max = -1000;
     int region[4] = {0, 0, 0, 0};  // x0 y0 x1 y1 (half-open); all 0: the camera window
     int tile = 32;              // tile edge in pixels
-};
-
-struct RenderStats {
-    uint64_t eye_rays = 0, reflection_rays = 0, refraction_rays = 0, transparent_rays = 0,
-             shadow_rays = 0, probe_rays = 0, environment_calls = 0, samples = 0;
-    double seconds = 0;
+    // When set, every Embree query the render makes is appended here (in no particular order),
+    // for replaying through bare Embree (bench/).
+    std::vector<RayRecord>* record_rays = nullptr;
 };
 
 class Renderer {
@@ -54,14 +46,13 @@ public:
     // The trace hooks to install in the runtime (set_trace_hooks) before rendering.
     TraceHooks hooks();
 
-    int samples_per_pixel_side() const { return side_; }  // at the finest level
-
-    struct Impl;  // public name so the tile job can refer to it; defined in renderer.cpp
+    int max_samples_per_pixel() const { return max_samples_; }
 
 private:
+    struct Impl;
     std::unique_ptr<Impl> impl_;
     RenderStats stats_;
-    int side_ = 1;
+    int max_samples_ = 1;
 };
 
 }  // namespace mirage

@@ -1,0 +1,79 @@
+// Per-thread render data shared by the tracer and the pixel sampler, and the small hashing and
+// ray-offset helpers both use.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "engine/host/thread_context.h"
+#include "engine/render/embree_scene.h"
+#include "shader.h"
+
+namespace mirage {
+
+struct RenderStats {
+    uint64_t eye_rays = 0, reflection_rays = 0, refraction_rays = 0, transparent_rays = 0,
+             shadow_rays = 0, probe_rays = 0, environment_calls = 0, samples = 0;
+    double seconds = 0;
+
+    void add(const RenderStats& o) {
+        eye_rays += o.eye_rays;
+        reflection_rays += o.reflection_rays;
+        refraction_rays += o.refraction_rays;
+        transparent_rays += o.transparent_rays;
+        shadow_rays += o.shadow_rays;
+        probe_rays += o.probe_rays;
+        environment_calls += o.environment_calls;
+        samples += o.samples;
+    }
+    uint64_t rays() const {
+        return eye_rays + reflection_rays + refraction_rays + transparent_rays + shadow_rays + probe_rays;
+    }
+};
+
+// One Embree query as the renderer made it, for replaying through bare Embree (bench/).
+struct RayRecord {
+    float org[3], dir[3];
+    float tnear, tfar;
+    unsigned mask;
+    uint8_t occluded;  // 1: rtcOccluded1, 0: rtcIntersect1
+};
+
+// A render thread's data: the host context, the hit storage of each state depth, counters.
+struct Worker {
+    ThreadContext ctx;
+    std::vector<std::unique_ptr<HitStorage>> storage;  // one per state the thread fills
+    size_t next_storage = 0;
+    RenderStats stats;
+    std::vector<RayRecord>* rays = nullptr;  // when recording (RenderSettings::record_rays)
+
+    HitStorage* hit_storage() {
+        if (next_storage == storage.size()) storage.push_back(std::make_unique<HitStorage>());
+        return storage[next_storage++].get();
+    }
+};
+
+inline Worker& worker_of(const miState* s) { return *static_cast<Worker*>(context_of(s)->renderer_data); }
+
+inline uint32_t mix32(uint32_t h) {
+    h ^= h >> 16;
+    h *= 0x7feb352du;
+    h ^= h >> 15;
+    h *= 0x846ca68bu;
+    h ^= h >> 16;
+    return h;
+}
+
+// A float in [0, 1) from a hash.
+inline float unit_float(uint32_t h) { return float(mix32(h) >> 8) * (1.0f / 16777216.0f); }
+
+// Self-intersection: rays leave a surface a little above it, scaled to the magnitude of the
+// point's coordinates (float precision of the hit point).
+inline float ray_epsilon(const miVector& p) {
+    const float m = std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z), 1.0f});
+    return 1e-4f * m;
+}
+
+}  // namespace mirage
