@@ -3,6 +3,7 @@ add_library(mirage_render STATIC
   camera_model.cpp
   embree_scene.cpp
   image.cpp
+  pixel_filter.cpp
   pixel_sampler.cpp
   renderer.cpp
   tracer.cpp

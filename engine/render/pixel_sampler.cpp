@@ -1,23 +1,23 @@
 #include "engine/render/pixel_sampler.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 
-#include "engine/host/state_data.h"
+#include "engine/core/sobol.h"
 #include "engine/host/render_control.h"
+#include "engine/host/state_data.h"
 
 namespace mirage {
 
 namespace {
 
-// The options' `samples min max` (`samples n`: min n - 2, max n; mi1 views: `min samples` and
-// `max samples`) and `contrast r g b [a]` (a: the mean of r, g, b when omitted).
-void sampling_of(const Options* o, int& min, int& max, float contrast[4]) {
-    min = -2;
-    max = 0;
-    if (!o) return;
-    auto number = [](const Value& v, double fallback) {
-        return v.kind == ValueKind::number && !v.numbers.empty() ? v.numbers[0] : fallback;
-    };
+double number(const Value& v, double fallback) {
+    return v.kind == ValueKind::number && !v.numbers.empty() ? v.numbers[0] : fallback;
+}
+
+// Classic settings: `samples`, `min samples`, `max samples`, `contrast`.
+void classic_of(const Options* o, int& min, int& max, float contrast[4]) {
     for (const Setting& st : o->settings) {
         if (st.args.empty()) continue;
         if (st.key == "samples") {
@@ -40,110 +40,260 @@ void sampling_of(const Options* o, int& min, int& max, float contrast[4]) {
     }
 }
 
+// Unified string options; true if unified sampling is on.
+bool unified_of(const Options* o, double& min, double& max, float quality[4]) {
+    bool on = false, explicit_switch = false, has_quality = false;
+    for (const Parameter& p : o->string_options) {
+        const Value& v = p.value;
+        if (p.name == "unified sampling") {
+            explicit_switch = true;
+            on = v.kind == ValueKind::boolean ? v.boolean : number(v, 0) != 0;
+        } else if (p.name == "samples quality" && v.kind == ValueKind::number && !v.numbers.empty()) {
+            has_quality = true;
+            for (int c = 0; c < 4; ++c) {
+                const size_t i = v.numbers.size() >= 3 ? std::min(size_t(c), v.numbers.size() - 1) : 0;
+                quality[c] = float(v.numbers[i]);
+            }
+            if (v.numbers.size() == 3) quality[3] = (quality[0] + quality[1] + quality[2]) / 3;
+        } else if (p.name == "samples min") {
+            min = number(v, min);
+        } else if (p.name == "samples max") {
+            max = number(v, max);
+        }
+    }
+    return explicit_switch ? on : has_quality;
+}
+
+// The sample position hash of a pixel.
+uint32_t pixel_seed(int x, int y) { return qmc::hash32(uint32_t(x) * 0x9e3779b1u ^ qmc::hash32(uint32_t(y) + 0x85ebca6bu)); }
+
 }  // namespace
 
-SamplingSettings sampling_settings(const Options* options, int min_override, int max_override) {
-    // mental ray's `samples min max`: 4^level samples per pixel, adaptively between the levels
-    // (levels below 0, fewer than one sample per pixel, are taken as 0) [no sub-pixel sampling].
+std::string SamplingSettings::description() const {
+    char buf[160];
+    if (unified)
+        std::snprintf(buf, sizeof buf, "unified %d..%d quality %g, %s", count_min, count_max, double(quality[0]),
+                      filter.description().c_str());
+    else
+        std::snprintf(buf, sizeof buf, "classic %d..%d, contrast %g %g %g %g, %s", 1 << (2 * level_min),
+                      1 << (2 * level_max), double(contrast[0]), double(contrast[1]), double(contrast[2]),
+                      double(contrast[3]), filter.description().c_str());
+    return buf;
+}
+
+SamplingSettings sampling_settings(const Options* options, const miCamera& camera, int min_override, int max_override) {
     SamplingSettings st;
-    int min = 0, max = 0;
-    sampling_of(options, min, max, st.contrast);
-    if (min_override != -1000) min = min_override;
-    if (max_override != -1000) max = max_override;
-    if (min > max) min = max;
-    st.level_max = std::clamp(max, 0, 5);
-    st.level_min = std::clamp(min, 0, st.level_max);
+    int min = -2, max = 0;
+    double umin = 1, umax = 100;
+    if (options) {
+        classic_of(options, min, max, st.contrast);
+        st.unified = unified_of(options, umin, umax, st.quality);
+        st.filter = pixel_filter_of(options);
+    }
+    if (st.unified) {
+        if (min_override != -1000) umin = min_override;
+        if (max_override != -1000) umax = max_override;
+        st.count_max = int(std::clamp(std::ceil(umax), 1.0, 4096.0));
+        st.count_min = int(std::clamp(std::ceil(umin), 1.0, double(st.count_max)));
+        for (float& q : st.quality) q = std::max(q, 1e-3f);
+    } else {
+        if (min_override != -1000) min = min_override;
+        if (max_override != -1000) max = max_override;
+        if (min > max) min = max;
+        st.level_max = std::clamp(max, 0, 5);
+        st.level_min = std::clamp(min, 0, st.level_max);
+    }
+    st.window[0] = std::max(0, camera.window.xl);
+    st.window[1] = std::max(0, camera.window.yl);
+    st.window[2] = std::min(camera.x_resolution, camera.window.xh);
+    st.window[3] = std::min(camera.y_resolution, camera.window.yh);
     return st;
 }
 
-struct PixelSampler::PixelSamples {
-    miColor sum{0, 0, 0, 0}, lo{0, 0, 0, 0}, hi{0, 0, 0, 0};
-    float coverage = 0, depth = 0;
-    miVector normal{0, 0, 0};
-    uint32_t label = 0;
-    int n = 0;
-};
-
-// The stratified side x side grid of samples of pixel (x, y), jittered by a hash of pixel,
-// level and sample: the same numbers for any thread and tile.
-PixelSampler::PixelSamples PixelSampler::sample_grid(Worker& w, int x, int y, int level) {
-    const int side = 1 << level, n = side * side;
-    PixelSamples p;
-    p.n = n;
-    for (int k = 0; k < n; ++k) {
+// Samples first .. first+count-1 of pixel (x, y), appended to w.samples.
+void PixelSampler::take_samples(Worker& w, int x, int y, int first, int count) {
+    const uint32_t seed = pixel_seed(x, y);
+    const uint32_t seed_x = qmc::hash32(seed ^ 0x68e31da4u), seed_y = qmc::hash32(seed ^ 0xb5297a4du);
+    for (int k = first; k < first + count; ++k) {
         const Arena::Mark mark = w.ctx.arena.mark();
         w.next_storage = 0;
         w.ctx.par_random_counter = 0;
         w.ctx.shader_state.clear();
-        const uint32_t seed = mix32(uint32_t(x) * 0x9e3779b1u ^ mix32(uint32_t(y) + 0x85ebca6bu)) ^
-                              mix32(uint32_t(k) + (uint32_t(level) << 24));
-        const float jx = (float(k % side) + unit_float(seed)) / float(side);
-        const float jy = (float(k / side) + unit_float(seed ^ 0x68e31da4u)) / float(side);
+        EyeSample e{};
+        e.dx = qmc::to_unit_float(qmc::owen_scramble(qmc::sobol(0, uint32_t(k)), seed_x));
+        e.dy = qmc::to_unit_float(qmc::owen_scramble(qmc::sobol(1, uint32_t(k)), seed_y));
         miState s;
         runtime_.prepare_state(s, w.ctx);
         s.type = miRAY_EYE;
-        s.raster_x = float(x) + jx;
-        s.raster_y = float(y) + jy;
+        s.raster_x = float(x) + e.dx;
+        s.raster_y = float(y) + e.dy;
         s.qmc_instance = uint32_t(k);
         camera_.primary_ray(s.raster_x, s.raster_y, s.org, s.dir);
         miColor c{0, 0, 0, 0};
         // The state holding the first hit: the sample's own, or the eye ray a lens shader shot.
-        const miState* first = &s;
+        const miState* first_hit = &s;
         if (const miFunction* lens = runtime_.lens()) {
             runtime_.call(lens, &c, &s, miSHADER_LENS);
-            first = s.child;
+            first_hit = s.child;
         } else {
             tracer_.trace_primary(&c, &s);
         }
-        if (first && first->pri) {
-            p.coverage += 1;
-            if (k == 0) {
-                const miScalar* m = camera_.world_to_camera;
-                p.depth = -(first->point.x * m[2] + first->point.y * m[6] + first->point.z * m[10] + m[14]);
-                p.normal = first->normal;
-                p.label = first->label;
-            }
+        e.color = c;
+        if (first_hit && first_hit->pri) {
+            e.hit = true;
+            const miScalar* m = camera_.world_to_camera;
+            e.depth = -(first_hit->point.x * m[2] + first_hit->point.y * m[6] + first_hit->point.z * m[10] + m[14]);
+            e.normal = first_hit->normal;
+            e.point = first_hit->point;
+            e.label = first_hit->label;
         }
-        p.sum = {p.sum.r + c.r, p.sum.g + c.g, p.sum.b + c.b, p.sum.a + c.a};
-        if (k == 0) {
-            p.lo = p.hi = c;
-        } else {
-            p.lo = {std::min(p.lo.r, c.r), std::min(p.lo.g, c.g), std::min(p.lo.b, c.b), std::min(p.lo.a, c.a)};
-            p.hi = {std::max(p.hi.r, c.r), std::max(p.hi.g, c.g), std::max(p.hi.b, c.b), std::max(p.hi.a, c.a)};
-        }
+        w.samples.push_back(e);
         w.ctx.arena.release(mark);
     }
-    return p;
 }
 
-// Adaptive refinement within the pixel: a level whose samples differ by more than the
-// contrast in any channel is replaced by the next finer level, up to settings_.level_max. A pixel's
-// own samples decide (mental ray also compares across neighbouring pixels [difference]); so
-// that contrast can be seen at all, refinement starts from 4 samples when max > min = 0.
-void PixelSampler::render_pixel(Worker& w, int x, int y, FrameImage& image) {
-    int level = settings_.level_min;
-    if (level == 0 && settings_.level_max > 0) level = 1;
-    PixelSamples p = sample_grid(w, x, y, level);
-    while (level < settings_.level_max && (p.hi.r - p.lo.r > settings_.contrast[0] || p.hi.g - p.lo.g > settings_.contrast[1] ||
-                                 p.hi.b - p.lo.b > settings_.contrast[2] || p.hi.a - p.lo.a > settings_.contrast[3])) {
-        ++level;
-        p = sample_grid(w, x, y, level);
+// All the samples pixel (x, y) takes, by the sampling mode, in w.samples.
+int PixelSampler::sample_pixel(Worker& w, int x, int y) {
+    const SamplingSettings& st = settings_;
+    w.samples.clear();
+    if (!st.unified) {
+        int level = st.level_min;
+        if (level == 0 && st.level_max > 0) level = 1;
+        take_samples(w, x, y, 0, 1 << (2 * level));
+        while (level < st.level_max) {
+            miColor lo = w.samples[0].color, hi = lo;
+            for (const EyeSample& e : w.samples) {
+                lo = {std::min(lo.r, e.color.r), std::min(lo.g, e.color.g), std::min(lo.b, e.color.b), std::min(lo.a, e.color.a)};
+                hi = {std::max(hi.r, e.color.r), std::max(hi.g, e.color.g), std::max(hi.b, e.color.b), std::max(hi.a, e.color.a)};
+            }
+            if (!(hi.r - lo.r > st.contrast[0] || hi.g - lo.g > st.contrast[1] || hi.b - lo.b > st.contrast[2] ||
+                  hi.a - lo.a > st.contrast[3]))
+                break;
+            const int have = 1 << (2 * level);
+            ++level;
+            take_samples(w, x, y, have, (1 << (2 * level)) - have);  // the finer level keeps the coarser's samples
+        }
+        return int(w.samples.size());
     }
-    w.stats.samples += uint64_t(p.n);
-    const float inv = 1.0f / float(p.n);
-    const size_t i = image.index(x, y);
-    image.color[i] = miColor{p.sum.r * inv, p.sum.g * inv, p.sum.b * inv, p.sum.a * inv};
-    image.depth[i] = p.depth;
-    image.normal[i] = p.normal;
-    image.label[i] = p.label;
-    image.coverage[i] = p.coverage * inv;
+    int n = std::min(std::max(st.count_min, 4), st.count_max);
+    take_samples(w, x, y, 0, n);
+    while (n < st.count_max) {
+        // The standard error of the mean, per channel, of the clamped sample values.
+        double sum[4] = {0, 0, 0, 0}, sq[4] = {0, 0, 0, 0};
+        for (const EyeSample& e : w.samples) {
+            const float v[4] = {e.color.r, e.color.g, e.color.b, e.color.a};
+            for (int c = 0; c < 4; ++c) {
+                const double x01 = std::clamp(double(v[c]), 0.0, 1.0);
+                sum[c] += x01;
+                sq[c] += x01 * x01;
+            }
+        }
+        bool converged = true;
+        for (int c = 0; c < 4 && converged; ++c) {
+            const double var = std::max(0.0, (sq[c] - sum[c] * sum[c] / n) / (n - 1));
+            converged = std::sqrt(var / n) <= 0.02 / double(st.quality[c]);
+        }
+        if (converged) break;
+        const int more = std::min(n, st.count_max - n);
+        take_samples(w, x, y, n, more);
+        n += more;
+    }
+    return n;
 }
 
 void PixelSampler::render_tile(Worker& w, int x0, int y0, int x1, int y1, FrameImage& image) {
+    const PixelFilter& f = settings_.filter;
+    const int mx = f.margin_x(), my = f.margin_y();
+    const int* win = settings_.window;
+    const int ex0 = std::max(x0 - mx, win[0]), ex1 = std::min(x1 + mx, win[2]);
+    const int ey0 = std::max(y0 - my, win[1]), ey1 = std::min(y1 + my, win[3]);
+    const int tw = x1 - x0;
+    w.sums.assign(size_t(tw) * size_t(y1 - y0), FilterSum{});
+    const float rx = f.width * 0.5f, ry = f.height * 0.5f;
+    float wx[17], wy[17];  // the profile toward each tile pixel of a sample's neighbourhood (margin <= 8)
+
+    // Row-major over the tile and its margin: each tile pixel receives its neighbours' samples
+    // in the same relative order whatever the tile's position, so sums are tiling-independent.
+    for (int py = ey0; py < ey1; ++py)
+        for (int px = ex0; px < ex1; ++px) {
+            if (render_abort_requested()) return;
+            const int n = sample_pixel(w, px, py);
+            const bool own = px >= x0 && px < x1 && py >= y0 && py < y1;
+            if (own) {
+                // Auxiliary channels from the own sample nearest the centre that hit; the box
+                // average of the own samples stands in if the filter gives the pixel no weight.
+                const EyeSample* best = nullptr;
+                float best_d = 2;
+                miColor box{0, 0, 0, 0};
+                int hits = 0;
+                for (const EyeSample& e : w.samples) {
+                    box = {box.r + e.color.r, box.g + e.color.g, box.b + e.color.b, box.a + e.color.a};
+                    if (!e.hit) continue;
+                    ++hits;
+                    const float d = (e.dx - 0.5f) * (e.dx - 0.5f) + (e.dy - 0.5f) * (e.dy - 0.5f);
+                    if (d < best_d) {
+                        best_d = d;
+                        best = &e;
+                    }
+                }
+                const size_t i = image.index(px, py);
+                image.color[i] = {box.r / float(n), box.g / float(n), box.b / float(n), box.a / float(n)};
+                image.coverage[i] = float(hits) / float(n);
+                image.depth[i] = best ? best->depth : 0;
+                image.normal[i] = best ? best->normal : miVector{0, 0, 0};
+                image.label[i] = best ? best->label : 0;
+                w.stats.samples += uint64_t(n);
+            }
+            // The tile pixels this pixel's samples can reach.
+            const int qx0 = std::max(x0, px - mx), qx1 = std::min(x1, px + mx + 1);
+            const int qy0 = std::max(y0, py - my), qy1 = std::min(y1, py + my + 1);
+            if (qx0 >= qx1 || qy0 >= qy1) continue;
+            for (const EyeSample& e : w.samples) {
+                for (int qx = qx0; qx < qx1; ++qx) {
+                    const float d = float(px - qx) + e.dx - 0.5f;
+                    wx[qx - qx0] = d < -rx || d >= rx ? 0.0f : f.profile(std::fabs(d) / rx);
+                }
+                for (int qy = qy0; qy < qy1; ++qy) {
+                    const float d = float(py - qy) + e.dy - 0.5f;
+                    wy[qy - qy0] = d < -ry || d >= ry ? 0.0f : f.profile(std::fabs(d) / ry);
+                }
+                for (int qy = qy0; qy < qy1; ++qy) {
+                    if (wy[qy - qy0] == 0) continue;
+                    for (int qx = qx0; qx < qx1; ++qx) {
+                        const float wt = wx[qx - qx0] * wy[qy - qy0];
+                        if (wt == 0) continue;
+                        FilterSum& s = w.sums[size_t(qy - y0) * size_t(tw) + size_t(qx - x0)];
+                        const miColor& c = e.color;
+                        s.r += wt * c.r;
+                        s.g += wt * c.g;
+                        s.b += wt * c.b;
+                        s.a += wt * c.a;
+                        s.weight += wt;
+                        if (!s.any) {
+                            s.lo = s.hi = c;
+                            s.any = true;
+                        } else {
+                            s.lo = {std::min(s.lo.r, c.r), std::min(s.lo.g, c.g), std::min(s.lo.b, c.b), std::min(s.lo.a, c.a)};
+                            s.hi = {std::max(s.hi.r, c.r), std::max(s.hi.g, c.g), std::max(s.hi.b, c.b), std::max(s.hi.a, c.a)};
+                        }
+                    }
+                }
+            }
+        }
+
     for (int y = y0; y < y1; ++y)
         for (int x = x0; x < x1; ++x) {
-            if (render_abort_requested()) return;
-            render_pixel(w, x, y, image);
+            const FilterSum& s = w.sums[size_t(y - y0) * size_t(tw) + size_t(x - x0)];
+            if (!(s.weight > 1e-6f)) continue;  // no weight (a filter narrower than the samples): keep the box value
+            const float inv = 1.0f / s.weight;
+            miColor c{s.r * inv, s.g * inv, s.b * inv, s.a * inv};
+            if (f.clip) {
+                c.r = std::clamp(c.r, s.lo.r, s.hi.r);
+                c.g = std::clamp(c.g, s.lo.g, s.hi.g);
+                c.b = std::clamp(c.b, s.lo.b, s.hi.b);
+                c.a = std::clamp(c.a, s.lo.a, s.hi.a);
+            }
+            image.color[image.index(x, y)] = c;
         }
 }
 

@@ -41,6 +41,23 @@ struct RayRecord {
     uint8_t occluded;  // 1: rtcOccluded1, 0: rtcIntersect1
 };
 
+// One eye sample of a pixel: its position in the pixel, its colour and what its first hit was.
+struct EyeSample {
+    float dx, dy;  // in [0, 1): offset from the pixel's lower-left corner
+    miColor color;
+    bool hit;
+    float depth;   // camera-space distance along -z of the first hit
+    miVector normal, point;
+    uint32_t label;
+};
+
+// A tile pixel's running filter sums.
+struct FilterSum {
+    float r, g, b, a, weight;
+    miColor lo, hi;  // the range of the samples that reached it (clip filters)
+    bool any;
+};
+
 // A render thread's data: the host context, the hit storage of each state depth, counters.
 struct Worker {
     ThreadContext ctx;
@@ -48,6 +65,8 @@ struct Worker {
     size_t next_storage = 0;
     RenderStats stats;
     std::vector<RayRecord>* rays = nullptr;  // when recording (RenderSettings::record_rays)
+    std::vector<EyeSample> samples;  // the pixel being sampled (reused: no allocation when warm)
+    std::vector<FilterSum> sums;     // the tile being filtered
 
     HitStorage* hit_storage() {
         if (next_storage == storage.size()) storage.push_back(std::make_unique<HitStorage>());

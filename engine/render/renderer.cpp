@@ -64,8 +64,9 @@ bool Renderer::render(FrameImage& image) {
     image.resize(cam.x_resolution, cam.y_resolution);
 
     PixelSampler sampler(r.runtime, r.tracer, r.camera,
-                         sampling_settings(r.runtime.scene().options, r.settings.samples_min, r.settings.samples_max));
-    max_samples_ = sampler.max_samples_per_pixel();
+                         sampling_settings(r.runtime.scene().options, cam, r.settings.samples_min, r.settings.samples_max));
+    max_samples_ = sampler.settings().max_samples_per_pixel();
+    sampling_description_ = sampler.settings().description();
 
     int x0 = std::max(0, cam.window.xl), y0 = std::max(0, cam.window.yl);
     int x1 = std::min(cam.x_resolution, cam.window.xh), y1 = std::min(cam.y_resolution, cam.window.yh);
@@ -89,7 +90,10 @@ bool Renderer::render(FrameImage& image) {
         workers.back()->ctx.renderer_data = workers.back().get();
         if (r.settings.record_rays) workers.back()->rays = &recorded[size_t(t)];
     }
-    const int tile = std::max(4, r.settings.tile);
+    // Tiles render their filter margin too: wider filters get larger tiles to keep that small.
+    const PixelFilter& filter = sampler.settings().filter;
+    const int margin = std::max(filter.margin_x(), filter.margin_y());
+    const int tile = std::max(4, r.settings.tile) * (margin > 0 ? 2 : 1);
     r.pixels_total = uint64_t(x1 - x0) * uint64_t(y1 - y0);
     r.pixels_done = 0;
     arena.execute([&] {

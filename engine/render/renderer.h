@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "engine/host/shader_runtime.h"
@@ -47,12 +48,15 @@ public:
     TraceHooks hooks();
 
     int max_samples_per_pixel() const { return max_samples_; }
+    // The sampling mode, counts and filter of the last render (pixel_sampler.h), for logs and metadata.
+    const std::string& sampling_description() const { return sampling_description_; }
 
 private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
     RenderStats stats_;
     int max_samples_ = 1;
+    std::string sampling_description_;
 };
 
 }  // namespace mirage

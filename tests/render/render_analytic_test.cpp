@@ -49,7 +49,7 @@ TEST(RenderAnalytic, LambertPlaneUnderInfiniteLight) {
         EXPECT_NEAR(red(img, x, y), 0.30, 1e-3) << x << "," << y;
     // Shadowed by the occluder: its shadow on z = 0 spans x 0.5..1.5, y -2.23..-1.23 (the
     // occluder moved by 2 along the light direction), pixels 38..51 x 47..60 in file rows.
-    for (auto [x, y] : {std::pair{44, 54}, {44, 50}, {40, 57}, {49, 49}})
+    for (auto [x, y] : {std::pair{44, 54}, {44, 50}, {40, 56}, {49, 49}})
         EXPECT_NEAR(red(img, x, y), 0.05, 1e-3) << x << "," << y;
     // Off the plane (the 4 x 4 plane covers pixels 6..57): nothing hit, no environment: black.
     EXPECT_EQ(red(img, 2, 2), 0);

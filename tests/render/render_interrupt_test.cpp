@@ -30,13 +30,26 @@ TEST(RenderInterrupt, SigintWritesThePartialImageAndExits130) {
     }
     const std::string scene = std::string(MIRAGE_TESTS_DIR) + "/../examples/cornell_mi3.mi";
     // 1024 samples per pixel: minutes of work, interrupted after a second.
-    std::vector<std::string> args = {MIRAGE_BINARY, scene, "-o", out, "--samples", "5"};
+    std::vector<std::string> args = {MIRAGE_BINARY, scene, "-o", out, "--samples", "5", "--threads", "2"};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     pid_t pid = 0;
     ASSERT_EQ(posix_spawn(&pid, MIRAGE_BINARY, nullptr, nullptr, argv.data(), environ), 0);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    // Signal once rendering has begun (the render's second thread exists), however slow the
+    // start-up on a loaded machine, and a little into it.
+    const auto spawned = std::chrono::steady_clock::now();
+    auto threads_of = [&] {
+        std::error_code ec;
+        size_t n = 0;
+        for (auto it = fs::directory_iterator("/proc/" + std::to_string(pid) + "/task", ec);
+             !ec && it != fs::directory_iterator(); it.increment(ec))
+            ++n;
+        return n;
+    };
+    while (threads_of() < 2 && std::chrono::steady_clock::now() - spawned < std::chrono::seconds(30))
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
     kill(pid, SIGINT);
     int status = 0;
     const auto start = std::chrono::steady_clock::now();
