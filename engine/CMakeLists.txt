@@ -7,7 +7,7 @@ target_include_directories(mirage_core PUBLIC ${PROJECT_SOURCE_DIR})
 mirage_target_warnings(mirage_core)
 
 # scene: the scene database, instance flattening and the text dump. Knows nothing of MI syntax.
-add_library(mirage_scene STATIC scene/database.cpp scene/flatten.cpp scene/dump.cpp)
+add_library(mirage_scene STATIC scene/database.cpp scene/flatten.cpp scene/dump.cpp scene/triangulate.cpp)
 add_library(mirage::scene ALIAS mirage_scene)
 target_link_libraries(mirage_scene PUBLIC mirage::core)
 mirage_target_warnings(mirage_scene)
@@ -24,7 +24,7 @@ endforeach()
 target_include_directories(mirage_build_info PUBLIC ${PROJECT_SOURCE_DIR})
 
 if(MIRAGE_BUILD_TESTS)
-  add_executable(engine_tests core/matrix_test.cpp scene/flatten_test.cpp)
+  add_executable(engine_tests core/matrix_test.cpp scene/flatten_test.cpp scene/triangulate_test.cpp)
   target_link_libraries(engine_tests PRIVATE mirage::scene GTest::gtest_main)
   mirage_target_warnings(engine_tests)
   gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)

@@ -9,6 +9,7 @@
 #include <functional>
 
 #include "engine/host/thread_context.h"
+#include "engine/scene/triangulate.h"
 
 namespace mirage {
 
@@ -569,6 +570,7 @@ void ShaderRuntime::build_lights() {
             li.samples_v = light.area_samples.size() > 1 ? int(std::clamp<int64_t>(light.area_samples[1], 1, 1024))
                                                          : (light.area_samples.empty() ? 3 : 1);
         }
+        if (light.area == AreaShape::object && !build_object_light(light, li)) continue;
         auto it = light_shaders_.find(&light);
         if (it == light_shaders_.end())
             it = light_shaders_.emplace(&light, build_list(light.shaders, light.name, nullptr, 0)).first;
@@ -583,6 +585,75 @@ void ShaderRuntime::build_lights() {
         const miTag t = lights_[i].light->tag;
         if (t < tags_.size() && tags_[t].kind == TagKind::element) tags_[t] = {TagKind::light, static_cast<uint32_t>(i)};
     }
+}
+
+// An object light emits from the surface of an object instance of the job (named by the light;
+// an object's own name is accepted when it is placed once), placed where that instance puts it:
+// its polygon groups and trilists become world-space triangles, sampled in proportion to area.
+bool ShaderRuntime::build_object_light(const Light& light, LightInstance& li) {
+    const Placement* found = nullptr;
+    int by_object_name = 0;
+    for (const Placement& p : scene_.objects) {
+        if (!p.item || p.item->kind != ElementKind::object) continue;
+        if (!p.path.empty() && p.path.back() == light.area_object) {
+            found = &p;
+            break;
+        }
+        if (p.item->name == light.area_object && by_object_name++ == 0) found = &p;
+    }
+    if (!found || by_object_name > 1) {
+        report(true, light.loc, "object-light",
+               "light \"" + light.name + "\": the object light's shape \"" + light.area_object + "\" is " +
+                   (found ? "an object placed more than once; name one of its instances"
+                          : "not an object instance of this render job"));
+        return false;
+    }
+    const auto& object = static_cast<const Object&>(*found->item);
+    auto world = [&](const Vec3f& v) { return to_mi(transform_point({v.x, v.y, v.z}, found->local_to_world)); };
+    GroupTriangulator triangulator;
+    std::vector<GroupTriangle> triangles;
+    for (const Group& g : object.groups) {
+        triangles.clear();
+        triangulator.triangulate(g, triangles);
+        const uint32_t s = g.layout.stride();
+        for (const GroupTriangle& t : triangles)
+            for (uint32_t v : t.vertex) li.object_triangles.push_back(world(g.vectors[g.vertices[size_t(v) * s]]));
+    }
+    for (const TriList& t : object.trilists) {
+        const uint32_t per_triangle = object.tagged ? 4 : 3, skip = per_triangle - 3, fpv = t.floats_per_vertex;
+        if (fpv < 3) continue;
+        const size_t nv = std::min<size_t>(t.vertex_count, t.vertex_data.size() / fpv);
+        const size_t nt = std::min<size_t>(t.triangle_count, t.triangles.size() / per_triangle);
+        for (size_t i = 0; i < nt; ++i) {
+            Vec3f c[3];
+            bool ok = true;
+            for (uint32_t k = 0; k < 3 && ok; ++k) {
+                const uint32_t v = t.triangles[i * per_triangle + skip + k];
+                ok = v < nv;
+                if (ok) c[k] = {t.vertex_data[size_t(v) * fpv], t.vertex_data[size_t(v) * fpv + 1], t.vertex_data[size_t(v) * fpv + 2]};
+            }
+            if (!ok || !has_area(c[0], c[1], c[2])) continue;
+            for (const Vec3f& v : c) li.object_triangles.push_back(world(v));
+        }
+    }
+    double sum = 0;
+    for (size_t i = 0; i + 2 < li.object_triangles.size(); i += 3) {
+        const miVector& a = li.object_triangles[i];
+        const miVector& b = li.object_triangles[i + 1];
+        const miVector& c = li.object_triangles[i + 2];
+        const double ux = double(b.x) - a.x, uy = double(b.y) - a.y, uz = double(b.z) - a.z;
+        const double vx = double(c.x) - a.x, vy = double(c.y) - a.y, vz = double(c.z) - a.z;
+        const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+        sum += 0.5 * std::sqrt(nx * nx + ny * ny + nz * nz);
+        li.object_area_sum.push_back(float(sum));
+    }
+    if (!(sum > 0)) {
+        report(true, light.loc, "object-light",
+               "light \"" + light.name + "\": the object light's shape \"" + light.area_object +
+                   "\" has no polygon geometry with area to emit from");
+        return false;
+    }
+    return true;
 }
 
 void ShaderRuntime::build_camera_and_options() {

@@ -60,6 +60,10 @@ struct LightInstance {
     int samples_u = 1, samples_v = 1;
     const miFunction* shader = nullptr;  // first of the light's shader list
     miMatrix world_to_local{}, local_to_world{};
+    // Object lights: the world-space triangles (3 corners each) of the object instance the light
+    // names, and the running sum of their areas (the last is the total), for sampling by area.
+    std::vector<miVector> object_triangles;
+    std::vector<float> object_area_sum;
 };
 
 // A material's shader slots (first function of each list; null when empty).
@@ -175,6 +179,7 @@ private:
     const miFunction* named_function(const std::string& name, Scope* scope) const;
     void make_fallback(miFunction& f, const std::string& why);
     void report(bool as_error, const SourceLocation& loc, const std::string& id, const std::string& msg);
+    bool build_object_light(const Light& light, LightInstance& li);
 
     const Database& db_;
     const FlatScene& scene_;

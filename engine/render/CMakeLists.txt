@@ -7,7 +7,6 @@ add_library(mirage_render STATIC
   pixel_sampler.cpp
   renderer.cpp
   tracer.cpp
-  triangulate.cpp
 )
 add_library(mirage::render ALIAS mirage_render)
 target_link_libraries(mirage_render PUBLIC mirage::scene mirage::host mirage::dep::embree mirage::dep::oiio mirage::dep::tbb mirage::build_info)

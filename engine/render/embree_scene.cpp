@@ -6,7 +6,7 @@
 #include <string>
 #include <unordered_map>
 
-#include "engine/render/triangulate.h"
+#include "engine/scene/triangulate.h"
 
 namespace mirage {
 
@@ -72,15 +72,6 @@ miVector to_mi(V3 a) { return {a.x, a.y, a.z}; }
 
 double setting_number(const Setting& s, size_t i) {
     return i < s.args.size() && !s.args[i].numbers.empty() ? s.args[i].numbers.front() : 0;
-}
-
-// Twice the area of a triangle is positive and finite.
-bool has_area(const Vec3f& a, const Vec3f& b, const Vec3f& c) {
-    const double ux = double(b.x) - a.x, uy = double(b.y) - a.y, uz = double(b.z) - a.z;
-    const double vx = double(c.x) - a.x, vy = double(c.y) - a.y, vz = double(c.z) - a.z;
-    const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
-    const double l2 = nx * nx + ny * ny + nz * nz;
-    return l2 > 0 && std::isfinite(l2);
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 # Rendered pictures: analytic checks and determinism, through the mirage program.
-add_executable(render_picture_tests render_analytic_test.cpp render_interrupt_test.cpp render_regression_test.cpp render_sampling_test.cpp ../test_support.cpp)
+add_executable(render_picture_tests render_analytic_test.cpp render_interrupt_test.cpp render_regression_test.cpp render_sampling_test.cpp render_area_light_test.cpp ../test_support.cpp)
 target_link_libraries(render_picture_tests PRIVATE mirage::parser mirage::dep::oiio GTest::gtest_main)
 target_compile_definitions(render_picture_tests PRIVATE
   MIRAGE_TESTS_DIR="${PROJECT_SOURCE_DIR}/tests"

@@ -15,6 +15,8 @@
 //   disc       origin + r sqrt(s) (cos 2πt a + sin 2πt b), a, b ⟂ the normal
 //   sphere     origin + r * (a uniform direction from s, t)
 //   cylinder   origin + (s - 1/2) axis + r (cos 2πt a + sin 2πt b), a, b ⟂ the axis
+//   object     the surface of the named object instance, uniform by area: the triangle whose
+//              share of the area holds s, then (1 - √s') A + √s' (1 - t) B + √s' t C
 // Sample positions are jittered within their grid cell by a hash of the pixel, the eye sample
 // (qmc_instance), the light and the cell: deterministic for any thread count.
 #include <algorithm>
@@ -79,7 +81,20 @@ miVector area_point(const LightInstance& l, float s, float t) {
             return add(add(l.origin, scale(l.area_u, s - 0.5f)),
                        add(scale(a, l.area_radius * std::cos(two_pi * t)), scale(b, l.area_radius * std::sin(two_pi * t))));
         }
-        default: return l.origin;  // object and user area lights: sampled at the origin [limitation]
+        case AreaShape::object: {
+            // The triangle whose share of the total area contains s, then a uniform point on it
+            // from s rescaled within that share and t.
+            const std::vector<float>& sum = l.object_area_sum;
+            if (sum.empty()) return l.origin;
+            const float target = s * sum.back();
+            const size_t i = std::min(size_t(std::upper_bound(sum.begin(), sum.end(), target) - sum.begin()), sum.size() - 1);
+            const float below = i ? sum[i - 1] : 0.0f, share = sum[i] - below;
+            const float u = share > 0 ? std::clamp((target - below) / share, 0.0f, 1.0f) : 0.5f;
+            const float su = std::sqrt(u);
+            const miVector* c = &l.object_triangles[3 * i];
+            return add(add(scale(c[0], 1 - su), scale(c[1], su * (1 - t))), scale(c[2], su * t));
+        }
+        default: return l.origin;  // user area lights: their light shader places the samples
     }
 }
 

@@ -1,4 +1,4 @@
-#include "engine/render/triangulate.h"
+#include "engine/scene/triangulate.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,5 @@
-// Polygon triangulation for the ray tracer (Embree takes triangles only).
+// Polygon triangulation: the ray tracer (Embree takes triangles only) and object lights need
+// triangles.
 //
 // A polygon is its outer loop followed by its holes, as 3D points. It is projected onto the
 // dominant plane of the outer loop's Newell normal; a strictly convex polygon without holes is
@@ -32,5 +33,28 @@ struct TriangulateScratch {
 // how many were appended. `loop_ends[i]` is the end of loop i in `points` (outer loop first).
 uint32_t triangulate(std::span<const Vec3f> points, std::span<const uint32_t> loop_ends,
                      TriangulateScratch& scratch, std::vector<uint32_t>& out);
+
+// A triangle of a polygon group: three vertex indices of the group and its polygon's material.
+struct GroupTriangle {
+    uint32_t vertex[3];
+    uint32_t material;
+};
+
+// Triangulates polygon groups, keeping its working memory between groups.
+class GroupTriangulator {
+public:
+    // Appends the triangles of every polygon of `g`: strips and fans as they are, triangles as
+    // they are, other polygons (with their holes) through triangulate(). Polygons that reference
+    // missing loops, vertices or vectors are skipped, as are triangles without area.
+    void triangulate(const Group& g, std::vector<GroupTriangle>& out);
+
+private:
+    TriangulateScratch scratch_;
+    std::vector<Vec3f> points_;
+    std::vector<uint32_t> loop_ends_, local_;
+};
+
+// True if the triangle has a non-zero, finite area.
+bool has_area(const Vec3f& a, const Vec3f& b, const Vec3f& c);
 
 }  // namespace mirage

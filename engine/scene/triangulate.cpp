@@ -1,4 +1,4 @@
-#include "engine/render/triangulate.h"
+#include "engine/scene/triangulate.h"
 
 #include <algorithm>
 #include <cmath>
@@ -384,6 +384,60 @@ uint32_t triangulate(std::span<const Vec3f> points, std::span<const uint32_t> lo
         clip.clip(outer);
     }
     return static_cast<uint32_t>((out.size() - before) / 3);
+}
+
+bool has_area(const Vec3f& a, const Vec3f& b, const Vec3f& c) {
+    const double ux = double(b.x) - a.x, uy = double(b.y) - a.y, uz = double(b.z) - a.z;
+    const double vx = double(c.x) - a.x, vy = double(c.y) - a.y, vz = double(c.z) - a.z;
+    const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+    const double l2 = nx * nx + ny * ny + nz * nz;
+    return l2 > 0 && std::isfinite(l2);
+}
+
+void GroupTriangulator::triangulate(const Group& g, std::vector<GroupTriangle>& out) {
+    const uint32_t nv = g.vertex_count(), s = g.layout.stride();
+    if (s == 0) return;
+    // Every position reference must name an existing vector (the reader guarantees it for what
+    // it reads; a database built otherwise might not).
+    for (uint32_t v = 0; v < nv; ++v)
+        if (g.vertices[size_t(v) * s] >= g.vectors.size()) return;
+    auto position = [&](uint32_t v) { return g.vectors[g.vertices[size_t(v) * s]]; };
+    auto add = [&](uint32_t a, uint32_t b, uint32_t c, uint32_t material) {
+        if (has_area(position(a), position(b), position(c))) out.push_back(GroupTriangle{{a, b, c}, material});
+    };
+    for (const Polygon& p : g.polygons) {
+        if (p.loop_count == 0 || size_t(p.first_loop) + p.loop_count > g.loop_ends.size()) continue;
+        const uint32_t begin = p.first_loop ? g.loop_ends[p.first_loop - 1] : 0;
+        const uint32_t end = g.loop_ends[p.first_loop + p.loop_count - 1];
+        if (end > g.indices.size() || begin >= end) continue;
+        bool ok = true;
+        for (uint32_t i = begin; i < end && ok; ++i) ok = g.indices[i] < nv;
+        if (!ok) continue;
+        const uint32_t* idx = g.indices.data() + begin;
+        const uint32_t outer = g.loop_ends[p.first_loop] - begin;
+        if (p.kind == PolygonKind::strip) {
+            for (uint32_t i = 0; i + 2 < outer; ++i) {
+                if (i % 2) add(idx[i + 1], idx[i], idx[i + 2], p.material);
+                else add(idx[i], idx[i + 1], idx[i + 2], p.material);
+            }
+            continue;
+        }
+        if (p.kind == PolygonKind::fan) {
+            for (uint32_t i = 1; i + 1 < outer; ++i) add(idx[0], idx[i], idx[i + 1], p.material);
+            continue;
+        }
+        if (p.loop_count == 1 && outer == 3) {
+            add(idx[0], idx[1], idx[2], p.material);
+            continue;
+        }
+        points_.clear();
+        for (uint32_t i = begin; i < end; ++i) points_.push_back(position(g.indices[i]));
+        loop_ends_.clear();
+        for (uint32_t l = 0; l < p.loop_count; ++l) loop_ends_.push_back(g.loop_ends[p.first_loop + l] - begin);
+        local_.clear();
+        mirage::triangulate(points_, loop_ends_, scratch_, local_);
+        for (size_t t = 0; t + 2 < local_.size(); t += 3) add(idx[local_[t]], idx[local_[t + 1]], idx[local_[t + 2]], p.material);
+    }
 }
 
 }  // namespace mirage
