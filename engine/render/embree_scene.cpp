@@ -24,7 +24,7 @@ struct Geometry {
     std::vector<uint32_t> positions, vertices, materials;
     // Trilist: floats per vertex, ints per triangle (4 with a label first) and attribute offsets.
     uint32_t per_vertex = 3, per_triangle = 3;
-    uint32_t normal = kAbsent, deriv = kAbsent, deriv2 = kAbsent;
+    uint32_t normal = kAbsent, deriv = kAbsent, deriv2 = kAbsent, motion = kAbsent;
     uint32_t tex_count = 0;
     uint32_t tex_offset[MAX_TEX] = {}, tex_dim[MAX_TEX] = {};
 };
@@ -216,7 +216,10 @@ struct EmbreeScene::Impl {
             if (s.key == "n") geo.normal = off, off += 3;
             else if (s.key == "d") geo.deriv = off, off += 6;
             else if (s.key == "d2") geo.deriv2 = off, off += 9;
-            else if (s.key == "b" || s.key == "m") off += 3 * static_cast<uint32_t>(s.args.empty() ? 1 : setting_number(s, 0));
+            else if (s.key == "b" || s.key == "m") {
+                if (s.key == "m" && geo.motion == kAbsent) geo.motion = off;
+                off += 3 * static_cast<uint32_t>(s.args.empty() ? 1 : setting_number(s, 0));
+            }
             else if (s.key == "t" || s.key == "u") {
                 for (size_t i = 0; i < s.args.size(); ++i) {
                     const uint32_t dim = static_cast<uint32_t>(setting_number(s, i));
@@ -486,6 +489,17 @@ void EmbreeScene::fill_state(const RTCRayHit& rh, miState& state, HitStorage& st
             for (uint32_t k = 0; k < 3; ++k) storage.derivs[2 + k] = to_mi(mul(tri_floats(geo.deriv2 + 3 * k, 3), inst.l2w));
         textures = static_cast<int>(geo.tex_count);
         for (uint32_t i = 0; i < geo.tex_count; ++i) storage.tex[i] = to_mi(tri_floats(geo.tex_offset[i], geo.tex_dim[i]));
+    }
+
+    // Motion: the first motion vector of the vertices (object space, one shutter interval),
+    // interpolated and taken to world space like a direction; zero without one.
+    state.motion = {0, 0, 0};
+    if (geo.group && geo.group->layout.motion) {
+        const VertexLayout& L = geo.group->layout;
+        const uint32_t slot = 1u + L.normal + L.deriv + L.tex * (L.tex_bump ? 3u : 1u);
+        state.motion = to_mi(mul(group_slot(slot), inst.l2w));
+    } else if (geo.trilist && geo.motion != kAbsent) {
+        state.motion = to_mi(mul(tri_floats(geo.motion, 3), inst.l2w));
     }
     if (num_textures) *num_textures = textures;
 }

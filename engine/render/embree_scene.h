@@ -59,7 +59,8 @@ public:
     // (org + t dir), dist, normal_geom and normal (unit, world space, facing the ray; inv_normal
     // set when flipped), dot_nd, bary, pri (non-null), pri_idx, instance (the instance tag),
     // material (instance material / per-polygon material, as tag; 0 if none), label, tex_list,
-    // bump_x_list, bump_y_list, derivs (pointing into `storage`), and the count of texture
+    // bump_x_list, bump_y_list, derivs (pointing into `storage`), motion (the vertices' first motion
+    // vector interpolated, world space, per shutter interval; zero without one), and the count of texture
     // spaces (returned through *num_textures).
     void fill_state(const RTCRayHit& rayhit, miState& state, HitStorage& storage, int* num_textures) const;
 

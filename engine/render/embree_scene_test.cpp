@@ -333,6 +333,58 @@ TEST(EmbreeScene, TrilistNormalsAndTextures) {
     EXPECT_VEC(s.state.tex_list[0], 0.25, 0.5, 0, 1e-6);
 }
 
+TEST(EmbreeScene, MotionVectorsReachTheStateInWorldSpace) {
+    // Vertex motion vectors (per shutter interval, object space) m0 = (3,0,0), m1 = (0,6,0),
+    // m2 = (0,0,9). The hit at (1, 1) of the triangle (0,0,0) (3,0,0) (0,3,0) has barycentrics
+    // w = 1/3, u = 1/3, v = 1/3, so motion = (1, 2, 3) in object space. The instance scales by 2
+    // in x (world_to_local scales x by 1/2): local_to_world doubles x, so world motion = (2, 2, 3)
+    // at world point (2, 1, 0). A second object without motion gives zero.
+    const std::string body =
+        "object \"o\" visible on\n"
+        "  group\n"
+        "    0 0 0  3 0 0  0 3 0\n"
+        "    3 0 0  0 6 0  0 0 9\n"
+        "    v 0 m 3  v 1 m 4  v 2 m 5\n"
+        "    c 0 1 2\n"
+        "  end group\n"
+        "end object\n"
+        "instance \"i\" \"o\" transform 0.5 0 0 0  0 1 0 0  0 0 1 0  0 0 0 1 end instance\n"
+        "object \"still\" visible on\n"
+        "  group 0 0 0  1 0 0  0 1 0  v 0 v 1 v 2 c 0 1 2 end group\n"
+        "end object\n"
+        "instance \"j\" \"still\" transform 1 0 0 0  0 1 0 0  0 0 1 0  0 0 5 1 end instance\n";
+    Scene s(body, "\"i\" \"j\"");
+    ASSERT_TRUE(s.ok) << s.diags.all().size();
+    ASSERT_TRUE(s.trace(2, 1, 4, 0, 0, -1));
+    EXPECT_EQ(s.state.instance, s.tag("i"));
+    EXPECT_VEC(s.state.motion, 2, 2, 3, 1e-5);
+    // The still triangle sits at z = -5 (world_to_local translates z by +5); from below.
+    s.state.motion = {7, 7, 7};
+    ASSERT_TRUE(s.trace(0.25, 0.25, -10, 0, 0, 1));
+    EXPECT_EQ(s.state.instance, s.tag("j"));
+    EXPECT_VEC(s.state.motion, 0, 0, 0, 0);
+}
+
+TEST(EmbreeScene, TrilistMotionVectors) {
+    // A trilist with per-vertex `m`: p (3 floats), then m (3 floats). At (0.25, 0.5):
+    // w = 0.25, u = 0.25, v = 0.5; motion = 0.25 (4,0,0) + 0.25 (0,4,0) + 0.5 (0,0,2) = (1, 1, 1).
+    const std::string body =
+        "object \"t\" visible on\n"
+        "  trilist vertex 3 p m 1\n"
+        "    triangle 1\n"
+        "    [ 0 0 0  4 0 0\n"
+        "      1 0 0  0 4 0\n"
+        "      0 1 0  0 0 2 ]\n"
+        "    [ 0 1 2 ]\n"
+        "  end trilist\n"
+        "end object\n"
+        "instance \"i\" \"t\" end instance\n";
+    Scene s(body, "\"i\"");
+    ASSERT_TRUE(s.ok);
+    ASSERT_TRUE(s.trace(0.25, 0.5, 1, 0, 0, -1));
+    EXPECT_VEC(s.state.motion, 1, 1, 1, 1e-6);
+}
+
 TEST(EmbreeScene, TwoInstancesShareOneObjectScene) {
     Scene s(std::string(kTriangle) +
                 "instance \"a\" \"tri\" end instance\n"
