@@ -58,7 +58,9 @@ struct CallFrame {
 
 miBoolean ShaderRuntime::call(const miFunction* f, void* result, miState* state, miShader_type type, void* arg) const {
     miBoolean ok = miFALSE;
-    for (; f; f = f->next) {
+    // A lens list is a chain: only its first shader is called here; its mi_trace_eye calls the
+    // next one (the renderer's trace_eye hook).
+    for (; f; f = type == miSHADER_LENS ? nullptr : f->next) {
         if (f->root) {
             ok = call(f->root, result, state, type, arg);
             continue;

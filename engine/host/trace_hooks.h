@@ -26,6 +26,11 @@ struct TraceHooks {
     // `state` is the light state (type miRAY_LIGHT, parent = the shading state): trace from the
     // shaded point toward state->org, filtering *result through the shadow shaders met.
     miBoolean (*trace_shadow)(void* self, miColor* result, miState* state) = nullptr;
+    // Shadow segments mode: the next segment beyond the occluder in `state` (a shadow state),
+    // *result holding the light colour on entry. keep_volume false: mi_trace_shadow_seg (the
+    // segment's medium is state->refraction_volume); true: mi_continue_shadow_seg
+    // (state->volume). Null (the empty world): nothing beyond occludes.
+    miBoolean (*trace_shadow_segment)(void* self, miColor* result, miState* state, miBoolean keep_volume) = nullptr;
 };
 
 // Hooks for a world without geometry (see above). They need the runtime of the state's thread.

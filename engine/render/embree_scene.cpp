@@ -366,6 +366,25 @@ char EmbreeScene::face_of(unsigned instID) const {
     return instID < impl_->instances.size() ? impl_->instances[instID].face : 'a';
 }
 
+bool EmbreeScene::any_face_restriction() const {
+    for (const InstanceRecord& r : impl_->instances)
+        if (r.face != 'a') return true;
+    return false;
+}
+
+std::vector<miTag> EmbreeScene::materials() const {
+    std::vector<miTag> tags;
+    auto add = [&](miTag t) {
+        if (t && std::find(tags.begin(), tags.end(), t) == tags.end()) tags.push_back(t);
+    };
+    for (const InstanceRecord& r : impl_->instances) {
+        add(r.material);
+        for (miTag t : r.label_materials) add(t);
+        for (miTag t : r.object->material_tags) add(t);
+    }
+    return tags;
+}
+
 void EmbreeScene::fill_state(const RTCRayHit& rh, miState& state, HitStorage& storage, int* num_textures) const {
     const InstanceRecord& inst = impl_->instances[rh.hit.instID[0]];
     const ObjectScene& os = *inst.object;

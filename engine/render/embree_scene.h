@@ -69,6 +69,10 @@ public:
     // The placement's `face` flag ('f', 'b' or 'a') by Embree instance id (rayhit.hit.instID[0]);
     // culling is the renderer's, against state.inv_normal.
     char face_of(unsigned instID) const;
+    // True if some placement's `face` flag excludes a side (then every query must see hits).
+    bool any_face_restriction() const;
+    // Every material a hit can report (placements', per-polygon and by-label), each once.
+    std::vector<miTag> materials() const;
 
 private:
     struct Impl;
