@@ -59,11 +59,13 @@
  *                  marks; memory; messages; matrix, vector and space conversions; reflection,
  *                  refraction and the BRDF helpers; the diffuse/glossy/anisotropic direction
  *                  samplers; noise; mi_sample and the random-number functions; light sampling
- *                  and light lists; mi_call_shader(_x) and mi_call_material; opacity; shader
+ *                  and light lists; mi_call_shader(_x), mi_call_material and
+ *                  mi_call_{shadow,environment,volume}_material; opacity; shader
  *                  state; locks, mi_par_aborted, mi_abort, mi_par_nthreads; mi_db_access and
  *                  mi_db_unpin for string parameters.
  *   [renderer]     implemented by the host and answered by the renderer's scene: tracing (eye,
- *                  transparent, reflection, refraction, environment, probe, continue, shadow),
+ *                  transparent, reflection, refraction, environment, probe, continue, shadow,
+ *                  shadow segments),
  *                  with the trace depth limits applied by the host. Until a renderer installs
  *                  its scene (and in the shader test bench) the world is empty: rays leave the
  *                  scene and get the environment, shadow rays are unoccluded, probes miss.
@@ -74,8 +76,7 @@
  *                  them, returns miFALSE / zero / NULL results (black colours) and reports "not
  *                  supported" (a warning, once per function): photons and photon storage,
  *                  irradiance and final gathering, filtered texture lookups and texture filter
- *                  helpers, shadow segments, mi_call_{shadow,environment,volume,photon,
- *                  photonvol}_material, mi_choose_scatter_type, phenomenon cloning and cache
+ *                  helpers, mi_call_{photon,photonvol}_material, mi_choose_scatter_type, phenomenon cloning and cache
  *                  flushing, frame buffers and output images, mi_tri_vectors, mi_raster_unit,
  *                  mi_ray_falloff, mi_ray_offset, mi_texture_interpolate,
  *                  mi_db_access_type/mi_db_type/mi_db_size, mi_shader_info.
@@ -668,7 +669,8 @@ miBoolean mi_call_material(miColor *result, miState *state);
 void mi_opacity_set(miState *state, const miColor *opacity);
 miBoolean mi_opacity_get(miState *state, miColor *opacity);
 
-/* ---- 8.2 Tracing [unsupported] ---------------------------------------------------------- */
+/* ---- 8.2 Tracing [renderer: shadow segments; supported: mi_call_{shadow,environment,volume}_
+ * material; unsupported: the photon variants, mi_ray_falloff, mi_ray_offset] --------------- */
 
 miBoolean mi_trace_shadow_seg(miColor *result, miState *state);
 miBoolean mi_continue_shadow_seg(miColor *result, miState *state);

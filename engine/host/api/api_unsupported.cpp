@@ -1,6 +1,6 @@
 // The host functions shader.h declares [unsupported]: photons and photon storage, irradiance
-// and final gathering, filtered texture lookups and the texture filter helpers, shadow
-// segments, the mi_call_*_material variants, scatter-type choice, phenomenon cloning and cache
+// and final gathering, filtered texture lookups and the texture filter helpers, the
+// mi_call_photon(vol)_material variants, scatter-type choice, phenomenon cloning and cache
 // flushing, frame buffers and output images, and a few database and geometry queries. They
 // exist so that shader libraries referencing them load. Each call reports the function once
 // per process (mirage::report_unsupported deduplicates) and returns the "nothing" answer:
@@ -38,21 +38,6 @@ extern "C" {
 
 // ---- 8.2 Tracing ---------------------------------------------------------------------------
 
-miBoolean mi_trace_shadow_seg(miColor* result, miState*) {
-    return unsupported_color("mi_trace_shadow_seg", result);
-}
-miBoolean mi_continue_shadow_seg(miColor* result, miState*) {
-    return unsupported_color("mi_continue_shadow_seg", result);
-}
-miBoolean mi_call_shadow_material(miColor* result, miState*) {
-    return unsupported_color("mi_call_shadow_material", result);
-}
-miBoolean mi_call_environment_material(miColor* result, miState*) {
-    return unsupported_color("mi_call_environment_material", result);
-}
-miBoolean mi_call_volume_material(miColor* result, miState*) {
-    return unsupported_color("mi_call_volume_material", result);
-}
 miBoolean mi_call_photon_material(miColor* result, miState*) {
     return unsupported_color("mi_call_photon_material", result);
 }

@@ -169,8 +169,12 @@ TEST(Unsupported, ReturnNothingAndBlack) {
     EXPECT_EQ(c.r, 0.0f);
     EXPECT_EQ(c.a, 0.0f);
     c = {1, 1, 1, 1};
-    EXPECT_FALSE(mi_trace_shadow_seg(&c, &s));
+    EXPECT_FALSE(mi_call_photon_material(&c, &s));
     EXPECT_EQ(c.g, 0.0f);
+    // Shadow segments are the renderer's now: outside a render nothing occludes.
+    c = {1, 1, 1, 1};
+    EXPECT_TRUE(mi_trace_shadow_seg(&c, &s));
+    EXPECT_EQ(c.g, 1.0f);
     c = {1, 1, 1, 1};
     EXPECT_FALSE(mi_lookup_filter_color_texture(&c, &s, 1, nullptr, nullptr));
     EXPECT_EQ(c.b, 0.0f);
