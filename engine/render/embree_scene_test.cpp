@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -425,6 +426,34 @@ TEST(EmbreeScene, MasksFollowTheInstanceFlags) {
     EXPECT_EQ(s.es->face_of(s.last.hit.instID[0]), 'b');
     ASSERT_TRUE(s.trace(0.25, 0.25, 1, 0, 0, -1, kMaskEye));
     EXPECT_EQ(s.es->face_of(s.last.hit.instID[0]), 'a');
+    EXPECT_TRUE(s.es->any_face_restriction());  // "back"
+}
+
+TEST(EmbreeScene, MaterialsListsEveryMaterialAHitCanReport) {
+    // The instance's (m0) and the polygons' (m1, m2), each once; m3 is used by nothing placed.
+    const std::string body =
+        "material \"m0\" end material\n"
+        "material \"m1\" end material\n"
+        "material \"m2\" end material\n"
+        "material \"m3\" end material\n"
+        "object \"o\" visible on\n"
+        "  group 0 0 0  1 0 0  1 1 0  0 1 0  2 0 0  2 1 0\n"
+        "    v 0 v 1 v 2 v 3 v 4 v 5\n"
+        "    c 0 1 3\n"
+        "    c \"m1\" 1 2 3\n"
+        "    p \"m2\" 1 4 5 2\n"
+        "  end group\n"
+        "end object\n"
+        "instance \"i\" \"o\" material \"m0\" end instance\n"
+        "instance \"j\" \"o\" material \"m0\" transform 1 0 0 0  0 1 0 0  0 0 1 0  0 0 3 1 end instance\n";
+    Scene s(body, "\"i\" \"j\"");
+    ASSERT_TRUE(s.ok);
+    std::vector<miTag> m = s.es->materials();
+    std::sort(m.begin(), m.end());
+    std::vector<miTag> expected = {s.tag("m0"), s.tag("m1"), s.tag("m2")};
+    std::sort(expected.begin(), expected.end());
+    EXPECT_EQ(m, expected);
+    EXPECT_FALSE(s.es->any_face_restriction());
 }
 
 TEST(EmbreeScene, UnsupportedGeometryIsSkippedWithAWarning) {

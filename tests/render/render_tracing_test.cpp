@@ -77,6 +77,9 @@ TEST(Tracing, EveryRayKindSetsItsTypeAndParent) {
         "trace_type child environment=6",
         "trace_type child probe=25",
         "trace_record type=25 ior_in=1 refl=0 refr=0",
+        "trace_type shadow type=25 parent=0",  // mi_call_shadow_material on the probe's child
+        "trace_type environment type=25",      // mi_call_environment_material
+        "trace_type call volume=1",            // mi_call_volume_material ran B's volume shader
         "trace_type light type=4 parent=0",
         "trace_type shadow type=5 parent=4",
     };

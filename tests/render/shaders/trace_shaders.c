@@ -8,8 +8,10 @@
  *   trace_type_probe (color color)                                     material
  *       Logs its own call, and on an eye ray shoots one ray of each kind, logging each child
  *       state's type: reflection (+x), refraction and transparency (along the ray), the
- *       environment (+z), a probe (along the ray; then mi_call_material on the probe's child),
- *       and every light (mi_sample_light). Returns `color`.
+ *       environment (+z), a probe (along the ray; then mi_call_material,
+ *       mi_call_shadow_material, mi_call_environment_material and mi_call_volume_material on
+ *       the probe's child, logging the last one's return value), and every light
+ *       (mi_sample_light). Returns `color`.
  *   trace_type_light (color color)                                     light
  *       Logs "trace_type light type=T", calls mi_trace_shadow on `color`.
  *   trace_type_shadow ()                                               shadow
@@ -65,6 +67,10 @@ DLLEXPORT miBoolean trace_type_probe(miColor *result, miState *state, struct tra
     if (mi_trace_probe(state, &dir, &state->point)) {
         mi_info("trace_type child probe=%d", (int)state->child->type);
         mi_call_material(&c, state->child);
+        mi_call_shadow_material(&c, state->child);
+        mi_call_environment_material(&c, state->child);
+        c.r = c.g = c.b = c.a = 1;
+        mi_info("trace_type call volume=%d", (int)mi_call_volume_material(&c, state->child));
     }
     mi_instance_lightlist(&n, &lights, state);
     for (i = 0; i < n; ++i) {
