@@ -6,13 +6,24 @@
 //   mirage --check-shaders FILE   load every linked shader library, build each render job's
 //                                 shader graphs and run the shaders' init and exit functions
 //
-// Exit codes: 0 success, 1 scene or render errors, 2 usage errors, 130 interrupted (SIGINT or
-// SIGTERM: the render stops, what is done is written).
+// Render jobs (each mi1 `end frame`, each mi3 `render`) are rendered in turn as the reader
+// reaches them; `--frame N` keeps only the jobs of frame N (the mi1 frame number, or the mi3
+// camera's `frame`; 0 when the camera has none). `-o FILE` replaces each job's first colour
+// output: a run of `#` in FILE becomes the job's frame number, zero-padded to the run's length
+// (out.####.exr: out.0007.exr). Without `#`, a second job that would write the same file again is
+// an error [output-override] and is not rendered (the earlier job's image stays).
+//
+// Exit codes: 0 success, 1 scene or render errors (a crashing shader included), 2 usage errors
+// (unknown options, bad numbers, a region outside the image), 130 interrupted (SIGINT or SIGTERM:
+// the render stops, what is done is written).
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
+#include <set>
+#include <sstream>
 #include <unistd.h>
 
 #include "engine/build_info.h"
@@ -64,7 +75,8 @@ int main(int argc, char** argv) {
     bool fallback_shaders = false;
     std::vector<std::string> library_dirs;
     int threads = 0;
-    int samples_max = -1000;
+    std::vector<int> samples;
+    std::vector<int64_t> frame;
     std::string output;
     std::vector<int> resolution, region;
     int verbosity = 4;
@@ -84,12 +96,25 @@ int main(int argc, char** argv) {
     app.add_flag("--fallback-shaders", fallback_shaders,
                  "Missing shader libraries or shaders are warnings: render them with a flagged fallback "
                  "(magenta surfaces, dark lights) instead of failing");
-    app.add_option("-o,--output", output, "Write the first colour output to FILE (format from its extension)")
+    app.add_option("-o,--output", output,
+                   "Write the first colour output to FILE (format from its extension). A run of # becomes the "
+                   "frame number, zero-padded (out.####.exr); without #, a scene with several render jobs "
+                   "is an error from the second job on (use # or --frame)")
         ->type_name("FILE");
     app.add_option("--threads", threads, "Render threads (default: all cores)")->type_name("N")->check(CLI::Range(1, 1024));
-    app.add_option("--samples", samples_max, "Samples per pixel: 4^N (overrides the options' `samples`)")
+    app.add_option("--samples", samples,
+                   "Override the options' `samples MIN MAX` (one number: MIN = MAX = N). Classic sampling: "
+                   "mental ray's levels, 4^N samples per pixel (0: 1, 1: 4, 2: 16; levels below 0 are taken "
+                   "as 0, above 5 as 5), refined from MIN to MAX by `contrast`. Unified sampling (string "
+                   "option \"samples quality\"): sample counts per pixel. Each in -5..1024, MIN <= MAX")
+        ->type_name("MIN [MAX]")
+        ->expected(1, 2)
+        ->check(CLI::Range(-5, 1024));
+    app.add_option("--frame", frame,
+                   "Render only the render jobs of frame N (mi1 `frame N`, mi3 camera `frame N`; 0 when the "
+                   "camera has none); the others are read but not rendered")
         ->type_name("N")
-        ->check(CLI::Range(0, 5));
+        ->expected(1);
     app.add_option("-v,--verbose", verbosity,
                    "Messages, mental ray's scale: 0 none, 1 fatal, 2 errors, 3 warnings, 4 info (default), "
                    "5 progress, 6 details, 7 debug")
@@ -101,7 +126,7 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 65536));
     app.add_option("--region", region,
                    "Render only pixels x0 <= x < x1, y0 <= y < y1 (raster: origin at the lower left), e.g. "
-                   "one tile of a farm render; the rest of the image stays empty")
+                   "one tile of a farm render; the rest of the image stays empty. It must lie inside the image")
         ->type_name("X0 Y0 X1 Y1")
         ->expected(4)
         ->check(CLI::Range(0, 65536));
@@ -127,6 +152,16 @@ int main(int argc, char** argv) {
     if (int(parse_only) + int(dump) + int(check_shaders) > 1) {
         std::cerr << "mirage: choose at most one of --parse-only, --dump and --check-shaders\n"
                      "Run 'mirage --help' for usage.\n";
+        return 2;
+    }
+    if (samples.size() == 2 && samples[0] > samples[1]) {
+        std::cerr << "mirage: --samples " << samples[0] << " " << samples[1]
+                  << ": MIN is greater than MAX\nRun 'mirage --help' for usage.\n";
+        return 2;
+    }
+    if (region.size() == 4 && (region[0] >= region[2] || region[1] >= region[3])) {
+        std::cerr << "mirage: --region " << region[0] << " " << region[1] << " " << region[2] << " " << region[3]
+                  << ": needs X0 < X1 and Y0 < Y1\nRun 'mirage --help' for usage.\n";
         return 2;
     }
     const bool render = !(parse_only || dump || check_shaders);
@@ -157,10 +192,20 @@ int main(int argc, char** argv) {
     mirage::ShaderLibraries libraries;  // one set per run: a library is opened once
     size_t jobs_checked = 0;
     bool shader_failures = false;
+    bool usage_error = false;         // found only once the scene is read (--region vs the image)
+    std::vector<int64_t> frames_seen;  // of the jobs --frame skipped, to name them
+    size_t frames_matched = 0;
+    std::set<std::string> outputs_written;  // -o paths written by earlier jobs of this run
     // Each render job is placed when it is reached (both modes, so --parse-only also reports
     // instance cycles and cameras outside the scene); --dump prints the placements as they are
     // then: later incremental changes must not alter an earlier frame.
     options.on_render = [&](const mirage::RenderJob& job, mirage::Database& db) {
+        if (!frame.empty() && job.frame != frame[0]) {
+            frames_seen.push_back(job.frame);
+            return;  // read, not rendered (nor placed)
+        }
+        ++frames_matched;
+        if (usage_error) return;
         mirage::FlatScene flat;
         if (!mirage::flatten(db, job, policy, diags, flat)) return;
         if (check_shaders) {
@@ -187,11 +232,34 @@ int main(int argc, char** argv) {
             rj.library_dirs = library_dirs;
             rj.fallback_shaders = fallback_shaders;
             rj.threads = threads;
-            rj.samples_max = samples_max;
-            rj.output = output;
+            if (!samples.empty()) {
+                rj.samples_min = samples.front();
+                rj.samples_max = samples.back();
+            }
+            if (!output.empty()) {
+                rj.output = mirage::frame_output_path(output, job.frame);
+                if (!outputs_written.insert(rj.output).second) {
+                    diags.error(job.loc, "output-override",
+                                "-o '" + output + "' would write '" + rj.output + "' again (an earlier render job " +
+                                    "of this run wrote it); this job is not rendered. Put # in the name for the frame " +
+                                    "number (out.####.exr) or choose a job with --frame");
+                    return;
+                }
+            }
             rj.verbosity = verbosity;
             if (resolution.size() == 2) std::copy(resolution.begin(), resolution.end(), rj.resolution);
-            if (region.size() == 4) std::copy(region.begin(), region.end(), rj.region);
+            if (region.size() == 4) {
+                std::copy(region.begin(), region.end(), rj.region);
+                const int64_t w = resolution.size() == 2 ? resolution[0] : (flat.camera ? flat.camera->xres : 0);
+                const int64_t h = resolution.size() == 2 ? resolution[1] : (flat.camera ? flat.camera->yres : 0);
+                if (flat.camera && (region[2] > w || region[3] > h)) {
+                    std::cerr << "mirage: --region " << region[0] << " " << region[1] << " " << region[2] << " "
+                              << region[3] << " lies outside the " << w << "x" << h
+                              << " image\nRun 'mirage --help' for usage.\n";
+                    usage_error = true;
+                    return;
+                }
+            }
             if (g_interrupted) return;
             mirage::clear_render_abort();  // a shader's mi_abort in an earlier job ends that job only
             if (g_interrupted) mirage::request_render_abort();
@@ -219,6 +287,18 @@ int main(int argc, char** argv) {
     if (g_interrupted) {
         std::cerr << "mirage: interrupted\n";
         return 130;
+    }
+    if (usage_error) return 2;
+    if (!frame.empty() && frames_matched == 0) {
+        std::ostringstream present;
+        std::sort(frames_seen.begin(), frames_seen.end());
+        frames_seen.erase(std::unique(frames_seen.begin(), frames_seen.end()), frames_seen.end());
+        for (size_t i = 0; i < frames_seen.size(); ++i) present << (i ? ", " : "") << frames_seen[i];
+        std::cerr << "mirage: --frame " << frame[0] << ": no render job has that frame; "
+                  << (frames_seen.empty() ? std::string("the scene has no render jobs")
+                                          : "the scene's frames: " + present.str())
+                  << "\n";
+        return 1;
     }
     return ok && diags.error_count() == 0 && !shader_failures ? 0 : 1;
 }

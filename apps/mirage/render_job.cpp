@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <unistd.h>
 #include <iostream>
+#include <sys/resource.h>
 #include <thread>
 
 #include "engine/host/host_log.h"
@@ -69,14 +70,101 @@ private:
     std::thread thread_;
 };
 
+// The Embree device, with a memory monitor counting the bytes it holds (BVH nodes, its copies
+// of geometry) and their peak. Embree calls the monitor from its build threads: atomics only.
 struct Device {
     RTCDevice device = rtcNewDevice(nullptr);
+    std::atomic<int64_t> bytes{0}, peak_bytes{0};
+
+    Device() {
+        if (device) rtcSetDeviceMemoryMonitorFunction(device, monitor, this);
+    }
     ~Device() {
         if (device) rtcReleaseDevice(device);
     }
+
+    static bool monitor(void* self, ssize_t delta, bool /*post*/) {
+        auto& d = *static_cast<Device*>(self);
+        const int64_t now = d.bytes.fetch_add(int64_t(delta), std::memory_order_relaxed) + int64_t(delta);
+        int64_t peak = d.peak_bytes.load(std::memory_order_relaxed);
+        while (now > peak && !d.peak_bytes.compare_exchange_weak(peak, now, std::memory_order_relaxed)) {
+        }
+        return true;  // never refuse: mirage sets no memory limit
+    }
 };
 
+size_t frame_buffer_bytes(const FrameImage& im) {
+    return im.color.capacity() * sizeof(miColor) + im.depth.capacity() * sizeof(float) +
+           im.normal.capacity() * sizeof(miVector) + im.label.capacity() * sizeof(uint32_t) +
+           im.coverage.capacity() * sizeof(float);
+}
+
+// "12.3 MB" (binary megabytes: 1 MB = 1048576 bytes), or "160.0 KB" below a megabyte.
+std::string format_bytes(double bytes) {
+    char buf[32];
+    if (bytes >= 1048576.0)
+        std::snprintf(buf, sizeof buf, "%.1f MB", bytes / 1048576.0);
+    else
+        std::snprintf(buf, sizeof buf, "%.1f KB", bytes / 1024.0);
+    return buf;
+}
+
+double cpu_seconds(const rusage& u) {
+    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + double(u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-6;
+}
+
+// The end-of-render summary (-v 4 and up), one block in mental ray's manner: what was rendered,
+// time, rays by kind, geometry, memory.
+void print_summary(const FrameImage& image, const Renderer& renderer, const EmbreeScene& scene, const Device& device,
+                   int threads, double cpu_before) {
+    const RenderStats& st = renderer.stats();
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    const double cpu = cpu_seconds(u) - cpu_before;
+    const double pixels = std::max(1.0, double(image.width) * image.height);
+    const double rays = double(st.rays());
+    char line[512];
+    std::string out;
+    std::snprintf(line, sizeof line, "mirage: rendered %dx%d, %g samples/pixel (at most %d)\n", image.width,
+                  image.height, double(st.samples) / pixels, renderer.max_samples_per_pixel());
+    out += line;
+    std::snprintf(line, sizeof line, "mirage:   time      %.3f s wall, %.3f s cpu on %d thread(s)\n", st.seconds, cpu,
+                  threads);
+    out += line;
+    std::snprintf(line, sizeof line,
+                  "mirage:   rays      %llu eye, %llu shadow, %llu reflection, %llu refraction, %llu transparent, "
+                  "%llu probe (%.3g million per second)\n",
+                  (unsigned long long)st.eye_rays, (unsigned long long)st.shadow_rays,
+                  (unsigned long long)st.reflection_rays, (unsigned long long)st.refraction_rays,
+                  (unsigned long long)st.transparent_rays, (unsigned long long)st.probe_rays,
+                  rays / std::max(st.seconds, 1e-9) / 1e6);
+    out += line;
+    std::snprintf(line, sizeof line, "mirage:   geometry  %zu triangles in %zu instance(s)\n",
+                  size_t(scene.triangle_count()), size_t(scene.instance_count()));
+    out += line;
+    // ru_maxrss is in kilobytes on Linux: the process's peak so far, reading the scene included.
+    std::snprintf(line, sizeof line,
+                  "mirage:   memory    %s peak resident, %s Embree BVH (peak %s), %s frame buffers\n",
+                  format_bytes(double(u.ru_maxrss) * 1024.0).c_str(), format_bytes(double(device.bytes.load())).c_str(),
+                  format_bytes(double(device.peak_bytes.load())).c_str(),
+                  format_bytes(double(frame_buffer_bytes(image))).c_str());
+    out += line;
+    std::cerr << out;
+}
+
 }  // namespace
+
+std::string frame_output_path(const std::string& pattern, int64_t frame) {
+    const size_t last = pattern.find_last_of('#');
+    if (last == std::string::npos) return pattern;
+    size_t first = last;
+    while (first > 0 && pattern[first - 1] == '#') --first;
+    const size_t width = last - first + 1;
+    std::string digits = std::to_string(frame < 0 ? -frame : frame);
+    if (digits.size() < width) digits.insert(0, width - digits.size(), '0');
+    if (frame < 0) digits.insert(0, 1, '-');
+    return pattern.substr(0, first) + digits + pattern.substr(last + 1);
+}
 
 bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libraries, const RenderJobOptions& options,
                 Diagnostics& diags) {
@@ -115,7 +203,8 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
 
     RenderSettings settings;
     settings.threads = threads;
-    settings.samples_min = settings.samples_max = options.samples_max;
+    settings.samples_min = options.samples_min;
+    settings.samples_max = options.samples_max;
     std::copy(options.region, options.region + 4, settings.region);
     Renderer renderer(runtime, scene, camera, settings);
     runtime.set_trace_hooks(renderer.hooks());
@@ -125,6 +214,8 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
         runtime.exit_shaders(main_ctx);
         return false;
     }
+    rusage usage_before{};
+    getrusage(RUSAGE_SELF, &usage_before);
     FrameImage image;
     bool rendered;
     {
@@ -136,19 +227,11 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
     runtime.exit_shaders(main_ctx);
 
     const RenderStats& st = renderer.stats();
-    const double rays = double(st.rays());
     if (!options.quiet && options.verbosity >= 5)
-        std::cerr << "mirage: progress: 100% rendered, " << rays / std::max(st.seconds, 1e-9) / 1e6
+        std::cerr << "mirage: progress: 100% rendered, " << double(st.rays()) / std::max(st.seconds, 1e-9) / 1e6
                   << " million rays per second\n";
-    if (!options.quiet && options.verbosity >= 2)
-        std::cerr << "mirage: rendered " << image.width << "x" << image.height << ", "
-                  << double(st.samples) / std::max(1.0, double(image.width) * image.height)
-                  << " samples/pixel (at most " << renderer.max_samples_per_pixel()
-                  << ") in "
-                  << st.seconds << " s on " << threads << " thread(s): " << st.eye_rays << " eye, " << st.shadow_rays
-                  << " shadow, " << st.reflection_rays << " reflection, " << st.refraction_rays << " refraction, "
-                  << st.transparent_rays << " transparent, " << st.probe_rays << " probe rays; "
-                  << scene.triangle_count() << " triangles in " << scene.instance_count() << " instance(s)\n";
+    if (!options.quiet && options.verbosity >= 4)
+        print_summary(image, renderer, scene, device, threads, cpu_seconds(usage_before));
     for (const std::string& f : runtime.fallbacks()) std::cerr << "mirage: fallback: " << f << "\n";
 
     OutputOptions oo;

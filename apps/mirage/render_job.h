@@ -1,6 +1,7 @@
 // Rendering one render job from the command line: shaders, Embree scene, camera, renderer,
 // outputs. Kept apart from main.cpp, which only parses options and drives the reader.
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -16,13 +17,19 @@ struct RenderJobOptions {
     std::vector<std::string> library_dirs;
     bool fallback_shaders = false;
     int threads = 0;            // 0: all cores
-    int samples_max = -1000;    // -1000: the scene's
+    int samples_min = -1000;    // --samples MIN MAX; -1000: the scene's
+    int samples_max = -1000;
     std::string output;         // -o FILE
     int resolution[2] = {0, 0}; // --resolution W H (0: the camera's)
     int region[4] = {0, 0, 0, 0};  // --region x0 y0 x1 y1: raster pixels (origin lower left), half-open
     bool quiet = false;
     int verbosity = 4;          // -v N, mental ray's scale: 5 and up print progress lines
 };
+
+// The -o path of a job of frame `frame`: the last run of '#' in `pattern` becomes the frame
+// number zero-padded to the run's length (wider numbers keep all their digits; a negative frame
+// keeps its '-' before the digits). Without '#', the pattern itself.
+std::string frame_output_path(const std::string& pattern, int64_t frame);
 
 // Renders `flat` (the job as placed) and writes its outputs. False on any error (reported).
 bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libraries, const RenderJobOptions& options,
