@@ -120,7 +120,7 @@ miBoolean Tracer::hook_eye(void* p, miColor* result, miState* s, const miVector*
     c->dir = *dir;
     c->parent = nullptr;  // the eye ray's state has no parent
     ++worker_of(s).stats.eye_rays;
-    const bool hit = r.intersect(c, kMaskEye, r.camera_.camera.clip.min);
+    const bool hit = r.intersect(c, kMaskEye, r.camera_.camera.clip.min, r.camera_.camera.clip.max);
     return r.shade(result, c, hit);
 }
 miBoolean Tracer::hook_reflection(void* p, miColor* result, miState* s, const miVector* dir) {
@@ -195,7 +195,7 @@ miBoolean Tracer::hook_shadow(void* p, miColor* result, miState* ls) {
 
 miBoolean Tracer::trace_primary(miColor* result, miState* s) {
     ++worker_of(s).stats.eye_rays;
-    return shade(result, s, intersect(s, kMaskEye, camera_.camera.clip.min));
+    return shade(result, s, intersect(s, kMaskEye, camera_.camera.clip.min, camera_.camera.clip.max));
 }
 
 TraceHooks Tracer::hooks() {
