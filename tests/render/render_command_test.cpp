@@ -164,6 +164,13 @@ TEST(Command, FrameThatNoJobHasIsAnErrorNamingTheFrames) {
     EXPECT_FALSE(fs::exists(dir / "two_frames_7.exr"));
     EXPECT_FALSE(fs::exists(dir / "two_frames_8.exr"));
     EXPECT_EQ(run_in(dir, {kCli + "two_frames_mi1.mi", "--frame", "seven"}).exit_code, 2);
+    // An mi3 camera without `frame` is frame 0.
+    r = run_in(dir, {kScenes + "face_culling.mi", "-o", "f.exr", "--frame", "1"});
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("the scene's frames: 0\n"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "f.exr"));
+    EXPECT_EQ(run_in(dir, {kScenes + "face_culling.mi", "-o", "f.exr", "--frame", "0"}).exit_code, 0);
+    EXPECT_TRUE(fs::exists(dir / "f.exr"));
 }
 
 TEST(Command, OutputWithHashesGetsTheFrameNumber) {
@@ -297,6 +304,9 @@ TEST(Command, HelpNamesEveryOptionAndExits0) {
     EXPECT_NE(r.output.find("4^N samples per pixel"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("\"samples quality\""), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("out.####.exr"), std::string::npos) << r.output;
+    // The exit codes.
+    EXPECT_NE(r.output.find("Exit codes: 0 success; 1 scene or render errors"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("2 usage errors; 130 interrupted"), std::string::npos) << r.output;
     EXPECT_EQ(run_mirage({"-h"}).exit_code, 0);
 }
 
