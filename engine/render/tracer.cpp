@@ -1,5 +1,6 @@
 #include "engine/render/tracer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -15,6 +16,24 @@ Tracer& self(void* p) { return *static_cast<Tracer*>(p); }
 void record(Worker& w, const miState* s, unsigned mask, float tnear, float tfar, bool occluded) {
     w.rays->push_back(RayRecord{{s->org.x, s->org.y, s->org.z}, {s->dir.x, s->dir.y, s->dir.z}, tnear, tfar, mask,
                                 uint8_t(occluded ? 1 : 0)});
+}
+
+// The [tnear, tfar) of an eye ray from the camera's `clip near far`, which bound camera-space
+// depth (two planes, as mental ray's clip: the Z range), not distance along the ray: depth(t) =
+// depth(org) + t * rate, where rate is dir's camera-space -z. A ray that does not go forward (a
+// lens shader's wide fisheye) clips by distance instead.
+void eye_clip_range(const CameraModel& cam, const miVector& org, const miVector& dir, float& tnear, float& tfar) {
+    const miMatrix& w = cam.world_to_camera;
+    const double depth0 = -(org.x * w[2] + org.y * w[6] + org.z * w[10] + w[14]);
+    const double rate = -(dir.x * w[2] + dir.y * w[6] + dir.z * w[10]);
+    const double near = cam.camera.clip.min, far = cam.camera.clip.max;
+    if (rate > 1e-9) {
+        tnear = float(std::max(0.0, (near - depth0) / rate));
+        tfar = float(std::max(0.0, (far - depth0) / rate));
+    } else {
+        tnear = float(near);
+        tfar = float(far);
+    }
 }
 
 }  // namespace
@@ -120,7 +139,9 @@ miBoolean Tracer::hook_eye(void* p, miColor* result, miState* s, const miVector*
     c->dir = *dir;
     c->parent = nullptr;  // the eye ray's state has no parent
     ++worker_of(s).stats.eye_rays;
-    const bool hit = r.intersect(c, kMaskEye, r.camera_.camera.clip.min, r.camera_.camera.clip.max);
+    float tnear = 0, tfar = 0;
+    eye_clip_range(r.camera_, c->org, c->dir, tnear, tfar);
+    const bool hit = r.intersect(c, kMaskEye, tnear, tfar);
     return r.shade(result, c, hit);
 }
 miBoolean Tracer::hook_reflection(void* p, miColor* result, miState* s, const miVector* dir) {
@@ -195,7 +216,9 @@ miBoolean Tracer::hook_shadow(void* p, miColor* result, miState* ls) {
 
 miBoolean Tracer::trace_primary(miColor* result, miState* s) {
     ++worker_of(s).stats.eye_rays;
-    return shade(result, s, intersect(s, kMaskEye, camera_.camera.clip.min, camera_.camera.clip.max));
+    float tnear = 0, tfar = 0;
+    eye_clip_range(camera_, s->org, s->dir, tnear, tfar);
+    return shade(result, s, intersect(s, kMaskEye, tnear, tfar));
 }
 
 TraceHooks Tracer::hooks() {

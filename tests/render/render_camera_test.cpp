@@ -148,14 +148,17 @@ TEST(RenderCamera, Mi3ClipPlanesHideWhatIsNearerOrFarther) {
     ASSERT_TRUE(img.initialized()) << log;
     ASSERT_EQ(img.spec().width, 41);
     // Eye (0, 0, 2), d = 2 - z, pixel 0.05, centre (20.5, 20.5): rx = 20.5 + 40x/d, ry = 20.5 + 40y/d.
-    // clip 4 8: green (d 6) and yellow (d 7.5) are drawn ...
+    // clip 4 8 bounds camera-space depth: green (d 6) and yellow (d 7.5, though 8.22 away along
+    // its ray) are drawn ...
     const std::vector<Marker> drawn = {
         {"green (0, 0, -4), d 6", 20, 20, 0, 1, 0},
-        {"yellow (0, -1.875, -5.5), d 7.5: ry 20.5 - 10", 20, 10, 1, 1, 0},
+        {"yellow (0, -3.375, -5.5), d 7.5: ry 20.5 - 18", 20, 2, 1, 1, 0},
     };
     for (const Marker& m : drawn) expect_marker(img, m);
-    // ... red (d 3, pixel 10 20) and blue (d 10, pixel 30 20) are not.
+    // ... red (d 3, pixel 10 20), white (d 3.8 though 4.09 away, pixel 20 36) and blue (d 10,
+    // pixel 30 20) are not.
     EXPECT_TRUE(empty(img, 10, 20));
+    EXPECT_TRUE(empty(img, 20, 36));
     EXPECT_TRUE(empty(img, 30, 20));
     expect_only_markers(img, drawn);
 }
