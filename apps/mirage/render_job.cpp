@@ -16,6 +16,7 @@
 #include "engine/host/thread_context.h"
 #include "engine/render/camera_model.h"
 #include "engine/render/embree_scene.h"
+#include "engine/render/framebuffers.h"
 #include "engine/render/image.h"
 #include "engine/render/renderer.h"
 
@@ -92,6 +93,8 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
     ro.threads = threads;
     ShaderRuntime runtime(db, flat, libraries, ro, diags);
     if (!runtime.build()) return false;
+    FramebufferLayout fb_layout;
+    if (!framebuffer_layout(*flat.camera, flat.options, fb_layout, diags)) return false;
 
     Device device;
     if (!device.device) {
@@ -126,6 +129,7 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
         return false;
     }
     FrameImage image;
+    fb_layout.add_user_buffers(image);
     bool rendered;
     {
         ProgressReporter progress(renderer, options.quiet ? 0 : options.verbosity);
@@ -133,7 +137,6 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
     }
     if (render_abort_requested())
         log_message(LogLevel::warning, "the render was stopped; writing the pixels done so far");
-    runtime.exit_shaders(main_ctx);
 
     const RenderStats& st = renderer.stats();
     const double rays = double(st.rays());
@@ -154,8 +157,16 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
     OutputOptions oo;
     oo.override_path = options.output;
     oo.scene_path = options.scene_path;
-    // A stopped render still writes what it has (the outputs are replaced atomically).
+    oo.camera_name = flat.camera->name;
+    oo.render_seconds = st.seconds;
+    oo.samples = "at most " + std::to_string(renderer.max_samples_per_pixel()) + " per pixel";
+    oo.run_output_shader = [&](size_t i) {
+        return run_output_shader(runtime, runtime.output_shaders().at(i), image, main_ctx);
+    };
+    // A stopped render still writes what it has (the outputs are replaced atomically). Output
+    // shaders run before the shaders' _exit.
     const bool written = write_outputs(*flat.camera, image, oo, diags);
+    runtime.exit_shaders(main_ctx);
     return rendered && written;
 }
 

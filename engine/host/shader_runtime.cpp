@@ -614,6 +614,10 @@ void ShaderRuntime::build_camera_and_options() {
         camera_slots_.slots[size_t(MaterialSlot::environment)] =
             build_list(c->environment, c->name + " environment", nullptr, 0);
         camera_.lens = lens_ ? lens_->tag : 0;
+        for (const Output& o : c->outputs)
+            if (o.is_shader) output_shaders_.push_back(build_list(ShaderList{o.shader}, c->name + " output", nullptr, 0));
+        for (const miFunction* f : output_shaders_)
+            if (f && !camera_.output) camera_.output = f->tag;
         camera_.volume = camera_slots_.slot(MaterialSlot::volume) ? camera_slots_.slot(MaterialSlot::volume)->tag : 0;
         camera_.environment =
             camera_slots_.slot(MaterialSlot::environment) ? camera_slots_.slot(MaterialSlot::environment)->tag : 0;

@@ -126,6 +126,8 @@ public:
     miTag camera_instance() const { return camera_instance_; }
     const MaterialShaders* camera_shaders() const { return &camera_slots_; }  // volume/environment slots
     const miFunction* lens() const { return lens_; }
+    // The camera's `output` shaders in statement order (null: the shader could not be built).
+    const std::vector<const miFunction*>& output_shaders() const { return output_shaders_; }
     const std::vector<std::string>& fallbacks() const { return fallback_report_; }
     const std::vector<std::unique_ptr<miFunction>>& functions() const { return functions_; }
     const FlatScene& scene() const { return scene_; }
@@ -218,6 +220,7 @@ private:
     miTag camera_instance_ = 0;
     MaterialShaders camera_slots_{};
     const miFunction* lens_ = nullptr;
+    std::vector<const miFunction*> output_shaders_;
     TraceHooks hooks_;
     miLock global_lock_{};
 

@@ -19,6 +19,7 @@ namespace mirage {
 
 class ShaderRuntime;
 struct FaultContext;
+class FramebufferStore;
 
 // A bump allocator with stack discipline: mark() / release(mark). Chunks are kept after
 // release, so a warmed-up thread allocates nothing on the shading path.
@@ -85,6 +86,7 @@ struct ThreadContext {
     void** global_user_slot = nullptr;  // during a global init: the declaration's USERPTR slot
     std::vector<ShaderStateEntry> shader_state;  // mi_shaderstate_*: cleared by the renderer per eye ray / tile
     void* renderer_data = nullptr;  // the renderer's per-thread data (engine/render)
+    FramebufferStore* framebuffers = nullptr;  // mi_fb_*, mi_output_image_* (framebuffer_store.h); null: none
     FaultContext* fault = nullptr;  // this thread's fault context, set by ThreadScope (saves a TLS lookup per call)
     std::vector<miTag> light_list;               // scratch of mi_*_lightlist (their results live in the arena)
     Arena arena;                           // eval caches and host-made child states

@@ -2,6 +2,7 @@
 add_library(mirage_render STATIC
   camera_model.cpp
   embree_scene.cpp
+  framebuffers.cpp
   image.cpp
   pixel_sampler.cpp
   renderer.cpp

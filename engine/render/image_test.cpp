@@ -368,8 +368,8 @@ TEST_F(ImageWrite, OverrideCreatesAnOutput) {
 
 TEST_F(ImageWrite, UnproducedTypeIsAWarning) {
     Camera cam;
-    cam.outputs.push_back(output("m", "exr", path("m.exr")));
-    cam.outputs.push_back(output("fb0", "exr", path("f.exr")));
+    cam.outputs.push_back(output("rgbx", "exr", path("m.exr")));
+    cam.outputs.push_back(output("fb0", "exr", path("f.exr")));  // no user buffer 0
     EXPECT_TRUE(write(cam));
     EXPECT_EQ(ids(), (std::vector<std::string>{"output-type", "output-type"}));
     EXPECT_EQ(diags.all()[0].severity, Severity::warning);

@@ -61,7 +61,8 @@
  *                  samplers; noise; mi_sample and the random-number functions; light sampling
  *                  and light lists; mi_call_shader(_x) and mi_call_material; opacity; shader
  *                  state; locks, mi_par_aborted, mi_abort, mi_par_nthreads; mi_db_access and
- *                  mi_db_unpin for string parameters.
+ *                  mi_db_unpin for string parameters; frame buffers (mi_fb_put/get) and output
+ *                  images (mi_output_image_open, mi_img_get/put_*) for output shaders.
  *   [renderer]     implemented by the host and answered by the renderer's scene: tracing (eye,
  *                  transparent, reflection, refraction, environment, probe, continue, shadow),
  *                  with the trace depth limits applied by the host. Until a renderer installs
@@ -76,7 +77,7 @@
  *                  irradiance and final gathering, filtered texture lookups and texture filter
  *                  helpers, shadow segments, mi_call_{shadow,environment,volume,photon,
  *                  photonvol}_material, mi_choose_scatter_type, phenomenon cloning and cache
- *                  flushing, frame buffers and output images, mi_tri_vectors, mi_raster_unit,
+ *                  flushing, mi_tri_vectors, mi_raster_unit,
  *                  mi_ray_falloff, mi_ray_offset, mi_texture_interpolate,
  *                  mi_db_access_type/mi_db_type/mi_db_size, mi_shader_info.
  *
@@ -1098,7 +1099,15 @@ void mi_abort(void);                    /* request cancellation of the render */
 /* Deprecated; always returns 65 (mental ray 3.x behaviour). Do not size arrays with it. */
 int mi_par_nthreads(void);
 
-/* ---- 8.20 Frame buffers and output [unsupported] ---------------------------------------- */
+/* ---- 8.20 Frame buffers and output [supported] ------------------------------------------ */
+/* Indices of mi_output_image_open: the standard buffers, then user buffer n at USER + n. */
+#define miRC_IMAGE_RGBA 0
+#define miRC_IMAGE_Z 1
+#define miRC_IMAGE_N 2
+#define miRC_IMAGE_M 3
+#define miRC_IMAGE_TAG 4
+#define miRC_IMAGE_COVERAGE 5
+#define miRC_IMAGE_USER 12
 miBoolean mi_fb_put(miState *state, int fb, void *data); /* write this sample's value */
 miBoolean mi_fb_get(miState *state, int fb, void *data); /* read it back */
 miImg_image *mi_output_image_open(miState *state, miUint idx); /* output shaders */

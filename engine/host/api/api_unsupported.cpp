@@ -1,12 +1,12 @@
 // The host functions shader.h declares [unsupported]: photons and photon storage, irradiance
 // and final gathering, filtered texture lookups and the texture filter helpers, shadow
 // segments, the mi_call_*_material variants, scatter-type choice, phenomenon cloning and cache
-// flushing, frame buffers and output images, and a few database and geometry queries. They
-// exist so that shader libraries referencing them load. Each call reports the function once
+// flushing, and a few database and geometry queries. They exist so that shader libraries
+// referencing them load. Each call reports the function once
 // per process (mirage::report_unsupported deduplicates) and returns the "nothing" answer:
 // miFALSE, 0, NULL or miNULLTAG; colour results become black (0, 0, 0, 0) and other outputs
 // whose size is known are zeroed. Inputs (photon energies, directions, values to store) are
-// left alone, as are outputs of unknown size (frame-buffer data, mi_texture_interpolate).
+// left alone, as are outputs of unknown size (mi_texture_interpolate).
 #include <cstring>
 
 #include "engine/host/host_log.h"
@@ -206,50 +206,5 @@ miBoolean mi_photon_transparent(miColor*, miState*) {
     mirage::report_unsupported("mi_photon_transparent");
     return miFALSE;
 }
-
-// ---- 8.20 Frame buffers and output images --------------------------------------------------
-
-miBoolean mi_fb_put(miState*, int, void*) {
-    mirage::report_unsupported("mi_fb_put");
-    return miFALSE;
-}
-miBoolean mi_fb_get(miState*, int, void*) {
-    mirage::report_unsupported("mi_fb_get");
-    return miFALSE;
-}
-miImg_image* mi_output_image_open(miState*, miUint) {
-    mirage::report_unsupported("mi_output_image_open");
-    return nullptr;
-}
-void mi_output_image_close(miState*, miUint) { mirage::report_unsupported("mi_output_image_close"); }
-void mi_img_get_color(miImg_image*, miColor* color, int, int) {
-    mirage::report_unsupported("mi_img_get_color");
-    set_black(color);
-}
-void mi_img_put_color(miImg_image*, const miColor*, int, int) {
-    mirage::report_unsupported("mi_img_put_color");
-}
-void mi_img_get_scalar(miImg_image*, float* value, int, int) {
-    mirage::report_unsupported("mi_img_get_scalar");
-    set_zero(value);
-}
-void mi_img_put_scalar(miImg_image*, float, int, int) { mirage::report_unsupported("mi_img_put_scalar"); }
-void mi_img_get_depth(miImg_image*, float* depth, int, int) {
-    mirage::report_unsupported("mi_img_get_depth");
-    set_zero(depth);
-}
-void mi_img_put_depth(miImg_image*, float, int, int) { mirage::report_unsupported("mi_img_put_depth"); }
-void mi_img_get_normal(miImg_image*, miVector* normal, int, int) {
-    mirage::report_unsupported("mi_img_get_normal");
-    set_zero(normal);
-}
-void mi_img_put_normal(miImg_image*, const miVector*, int, int) {
-    mirage::report_unsupported("mi_img_put_normal");
-}
-void mi_img_get_label(miImg_image*, miUint* label, int, int) {
-    mirage::report_unsupported("mi_img_get_label");
-    set_zero(label);
-}
-void mi_img_put_label(miImg_image*, miUint, int, int) { mirage::report_unsupported("mi_img_put_label"); }
 
 }  // extern "C"
