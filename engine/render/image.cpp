@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
@@ -301,9 +302,22 @@ std::string now_utc() {
     return buf;
 }
 
+// EXR keeps every attribute; TIFF, PNG and JPEG keep standard ones only, so the render's facts
+// also go into one ImageDescription line.
 void apply_metadata(const OutputOptions& o, OIIO::ImageSpec& spec) {
     spec.attribute("Software", std::string("mirage ") + version_string());
     spec.attribute("DateTime", o.date_time.empty() ? now_utc() : o.date_time);
+    std::string d = "mirage render";
+    if (!o.scene_path.empty()) d += " of " + o.scene_path;
+    if (!o.camera_name.empty()) d += ", camera " + o.camera_name;
+    if (o.render_seconds >= 0) {
+        char s[32];
+        std::snprintf(s, sizeof s, "%.3g s", o.render_seconds);
+        d += std::string(", ") + s;
+    }
+    if (!o.samples.empty()) d += ", samples " + o.samples;
+    if (!o.filter.empty()) d += ", filter " + o.filter;
+    spec.attribute("ImageDescription", d);
     if (!o.scene_path.empty()) spec.attribute("mirage:scene", o.scene_path);
     if (!o.camera_name.empty()) spec.attribute("mirage:camera", o.camera_name);
     if (!o.filter.empty()) spec.attribute("mirage:filter", o.filter);

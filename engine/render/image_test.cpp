@@ -382,3 +382,279 @@ TEST_F(ImageWrite, NoOutputsWritesNothing) {
     EXPECT_TRUE(diags.all().empty());
     EXPECT_TRUE(listing().empty());
 }
+
+// ---------------------------------------------------------------- motion, user buffers, layers
+
+namespace {
+
+// Adds user buffers to the fixture's image: fb0 rgba_fp "fb0" and "diffuse" (rgb_h), "ids" (tag).
+void add_users(FrameImage& img) {
+    UserBuffer a;
+    a.name = "fb0";
+    a.index = 0;
+    parse_fb_type("rgba_fp", a.type);
+    UserBuffer d;
+    d.name = "diffuse";
+    d.index = 1;
+    parse_fb_type("rgb_h", d.type);
+    UserBuffer t;
+    t.name = "ids";
+    t.index = 2;
+    parse_fb_type("tag", t.type);
+    img.user = {a, d, t};
+    const int w = img.width, h = img.height;
+    std::vector<miColor> keep = img.color;
+    std::vector<float> depth = img.depth;
+    std::vector<miVector> normal = img.normal;
+    std::vector<uint32_t> label = img.label;
+    std::vector<float> coverage = img.coverage;
+    img.resize(w, h);
+    img.color = keep, img.depth = depth, img.normal = normal, img.label = label, img.coverage = coverage;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const size_t i = img.index(x, y);
+            img.motion[i] = {float(x) - 1.5f, 0.25f * float(y), 0};
+            for (int c = 0; c < 4; ++c) img.user[0].data[i * 4 + size_t(c)] = float(c) + 0.125f * float(x);
+            for (int c = 0; c < 3; ++c) img.user[1].data[i * 3 + size_t(c)] = 0.5f * float(c) + float(y);
+            img.user[2].labels[i] = 7000000u + uint32_t(i);  // > 2^24: exact only as uint32
+        }
+}
+
+int channel(const OIIO::ImageSpec& spec, const std::string& name) {
+    for (size_t i = 0; i < spec.channelnames.size(); ++i)
+        if (spec.channelnames[i] == name) return int(i);
+    return -1;
+}
+
+}  // namespace
+
+TEST_F(ImageWrite, MotionAndUserBuffers) {
+    add_users(img);
+    Camera cam;
+    cam.outputs.push_back(output("m", "exr", path("m.exr")));
+    cam.outputs.push_back(output("fb0", "exr", path("fb0.exr")));
+    cam.outputs.push_back(output("diffuse", "exr", path("d.exr")));
+    cam.outputs.push_back(output("ids", "exr", path("ids.exr")));
+    ASSERT_TRUE(write(cam)) << (diags.all().empty() ? "" : diags.all()[0].message);
+    const Read m = read(path("m.exr"));
+    ASSERT_EQ(m.spec.nchannels, 3);
+    EXPECT_EQ(m.spec.channelnames, (std::vector<std::string>{"M.X", "M.Y", "M.Z"}));
+    EXPECT_EQ(m.spec.format, OIIO::TypeDesc::FLOAT);
+    EXPECT_EQ(m.f[0], -1.5f);  // file (0, 0) is raster (0, 2): (0 - 1.5, 0.25 * 2, 0)
+    EXPECT_EQ(m.f[1], 0.5f);
+    const Read a = read(path("fb0.exr"));
+    ASSERT_EQ(a.spec.nchannels, 4);
+    EXPECT_EQ(a.spec.format, OIIO::TypeDesc::FLOAT);
+    EXPECT_EQ(a.f[3 * 4 + 2], 2.375f);  // file (3, 0): component 2 + 0.125 * 3
+    const Read d = read(path("d.exr"));
+    ASSERT_EQ(d.spec.nchannels, 3);
+    EXPECT_EQ(d.spec.format, OIIO::TypeDesc::HALF);
+    EXPECT_EQ(d.f[(2 * 4 + 1) * 3 + 2], 1.0f);  // file (1, 2) is raster row 0: 0.5 * 2 + 0
+    const Read t = read(path("ids.exr"));
+    ASSERT_EQ(t.spec.format, OIIO::TypeDesc::UINT32);
+    EXPECT_EQ(t.u32[0], 7000000u + 8u);  // raster (0, 2)
+}
+
+TEST_F(ImageWrite, OutputsNamingOneExrAreOneLayeredFile) {
+    add_users(img);
+    Camera cam;
+    cam.outputs.push_back(output("rgba_h", "exr", path("all.exr")));
+    cam.outputs.push_back(output("z", "exr", path("all.exr")));
+    cam.outputs.push_back(output("n", "exr", path("all.exr")));
+    cam.outputs.push_back(output("png", "png", path("other.png")));  // between: not part of it
+    cam.outputs.push_back(output("diffuse", "exr", path("all.exr")));
+    cam.outputs.push_back(output("ids", "exr", path("all.exr")));
+    cam.outputs.push_back(output("coverage", "exr", path("all.exr")));
+    EXPECT_TRUE(write(cam));  // "png" is not a type: a warning; other.png is not written
+    EXPECT_EQ(ids(), std::vector<std::string>{"output-type"});
+    EXPECT_EQ(listing(), std::vector<std::string>{"all.exr"});
+    const Read r = read(path("all.exr"));
+    const std::vector<std::string> names = {"R", "G", "B", "A", "Z", "N.X", "N.Y", "N.Z", "diffuse.R",
+                                            "diffuse.G", "diffuse.B", "ids", "coverage"};
+    ASSERT_EQ(r.spec.channelnames.size(), names.size());
+    for (const std::string& n : names) EXPECT_GE(channel(r.spec, n), 0) << n;
+    EXPECT_EQ(r.spec.alpha_channel, channel(r.spec, "A"));
+    EXPECT_EQ(r.spec.z_channel, channel(r.spec, "Z"));
+    // Per-channel types: half colour, float data, uint32 labels.
+    ASSERT_EQ(r.spec.channelformats.size(), names.size());
+    EXPECT_EQ(r.spec.channelformats[size_t(channel(r.spec, "R"))], OIIO::TypeDesc::HALF);
+    EXPECT_EQ(r.spec.channelformats[size_t(channel(r.spec, "Z"))], OIIO::TypeDesc::FLOAT);
+    EXPECT_EQ(r.spec.channelformats[size_t(channel(r.spec, "diffuse.R"))], OIIO::TypeDesc::HALF);
+    EXPECT_EQ(r.spec.channelformats[size_t(channel(r.spec, "ids"))], OIIO::TypeDesc::UINT32);
+    const size_t nch = names.size();
+    auto at = [&](int fx, int fy, const char* name) { return r.f[(size_t(fy) * 4 + size_t(fx)) * nch + size_t(channel(r.spec, name))]; };
+    // File (1, 0) is raster (1, 2): colour (0.25, 2/3, 0.5, 0.5), depth 21.5, normal (1, 2, -1),
+    // diffuse (2, 2.5, 3), coverage 1/3.
+    EXPECT_EQ(at(1, 0, "R"), 0.25f);
+    EXPECT_EQ(at(1, 0, "B"), 0.5f);
+    EXPECT_EQ(at(1, 0, "A"), 0.5f);
+    EXPECT_EQ(at(1, 0, "Z"), 21.5f);
+    EXPECT_EQ(at(1, 0, "N.Y"), 2.0f);
+    EXPECT_EQ(at(1, 0, "N.Z"), -1.0f);
+    EXPECT_EQ(at(1, 0, "diffuse.G"), 2.5f);
+    EXPECT_EQ(at(1, 0, "diffuse.B"), 3.0f);
+    EXPECT_FLOAT_EQ(at(1, 0, "coverage"), 1.0f / 3);
+    // Labels exactly, read in their own type.
+    auto in = OIIO::ImageInput::open(path("all.exr"));
+    ASSERT_TRUE(in);
+    const int ic = channel(in->spec(), "ids");
+    std::vector<uint32_t> labels(12);
+    ASSERT_TRUE(in->read_image(0, 0, ic, ic + 1, OIIO::TypeDesc::UINT32, labels.data()));
+    EXPECT_EQ(labels[1], 7000000u + 9u);  // raster (1, 2): index 9
+    EXPECT_EQ(labels[11], 7000000u + 3u);
+}
+
+TEST_F(ImageWrite, TwoLayersWithOneChannelNameFail) {
+    Camera cam;
+    cam.outputs.push_back(output("z", "exr", path("a.exr")));
+    cam.outputs.push_back(output("z", "exr", path("a.exr")));
+    EXPECT_FALSE(write(cam));
+    EXPECT_EQ(ids(), std::vector<std::string>{"output-write"});
+    EXPECT_NE(diags.all()[0].message.find("'Z'"), std::string::npos);
+    EXPECT_TRUE(listing().empty());
+}
+
+TEST_F(ImageWrite, MetadataInEveryHeader) {
+    Camera cam;
+    cam.outputs.push_back(output("rgba_fp", "exr", path("a.exr")));
+    cam.outputs.push_back(output("rgb", "tif", path("a.tif")));
+    cam.outputs.push_back(output("rgb", "png", path("a.png")));
+    cam.outputs.push_back(output("z", "exr", path("b.exr")));
+    cam.outputs.push_back(output("rgba", "exr", path("b.exr")));  // layered files too
+    OutputOptions opt;
+    opt.scene_path = "/scenes/x.mi";
+    opt.camera_name = "cam1";
+    opt.filter = "gauss 2 2";
+    opt.samples = "min 0 max 2";
+    opt.render_seconds = 12.5;
+    opt.date_time = "2026:12:13 19:00:00";
+    ASSERT_TRUE(write_outputs(cam, img, opt, diags));
+    // Every format: software, date and a one-line description (TIFF, PNG, JPEG keep no others).
+    const std::string description =
+        "mirage render of /scenes/x.mi, camera cam1, 12.5 s, samples min 0 max 2, filter gauss 2 2";
+    for (const char* f : {"a.exr", "a.tif", "a.png", "b.exr"}) {
+        const Read r = read(path(f));
+        EXPECT_EQ(r.spec.get_string_attribute("Software"), std::string("mirage ") + version_string()) << f;
+        EXPECT_EQ(r.spec.get_string_attribute("DateTime"), "2026:12:13 19:00:00") << f;
+        EXPECT_EQ(r.spec.get_string_attribute("ImageDescription"), description) << f;
+    }
+    // EXR: each field as its own attribute.
+    for (const char* f : {"a.exr", "b.exr"}) {
+        const Read r = read(path(f));
+        EXPECT_EQ(r.spec.get_string_attribute("mirage:scene"), "/scenes/x.mi") << f;
+        EXPECT_EQ(r.spec.get_string_attribute("mirage:camera"), "cam1") << f;
+        EXPECT_EQ(r.spec.get_string_attribute("mirage:filter"), "gauss 2 2") << f;
+        EXPECT_EQ(r.spec.get_string_attribute("mirage:samples"), "min 0 max 2") << f;
+        EXPECT_FLOAT_EQ(r.spec.get_float_attribute("mirage:render_seconds"), 12.5f) << f;
+    }
+    const Read now = [&] {
+        Camera c2;
+        c2.outputs.push_back(output("rgb", "exr", path("c.exr")));
+        write(c2);  // no date given: now, in the EXIF form
+        return read(path("c.exr"));
+    }();
+    const std::string dt = now.spec.get_string_attribute("DateTime");
+    ASSERT_EQ(dt.size(), 19u);
+    EXPECT_EQ(dt[4], ':');
+    EXPECT_EQ(dt[10], ' ');
+}
+
+// Each format the issue names: written, read back, a pixel checked (integer files: sRGB).
+class EveryFormat : public ImageWrite, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(EveryFormat, WritesAndReadsBack) {
+    const std::string fmt = GetParam();
+    const std::string file = path(("a." + fmt).c_str());
+    // One colour everywhere (JPEG's chroma subsampling would blur a gradient this small);
+    // raster row 0 differs so that the flip is seen: its file row is the last.
+    for (int y = 0; y < 3; ++y)
+        for (int x = 0; x < 4; ++x)
+            img.color[img.index(x, y)] = y == 0 ? miColor{1, 1, 1, 1} : miColor{0.5f, 0.25f, 0.125f, 1};
+    Camera cam;
+    cam.outputs.push_back(output(fmt == "hdr" ? "rgb_fp" : "rgb", fmt, file));
+    ASSERT_TRUE(write(cam)) << fmt << ": " << (diags.all().empty() ? "" : diags.all()[0].message);
+    const Read r = read(file);
+    EXPECT_EQ(r.spec.width, 4) << fmt;
+    EXPECT_EQ(r.spec.height, 3) << fmt;
+    ASSERT_EQ(r.spec.nchannels, 3) << fmt;
+    const bool linear = fmt == "exr" || fmt == "hdr";
+    auto enc = [&](float v) { return linear ? v : linear_to_srgb(v); };
+    // 8-bit: half a step; JPEG: its quantisation; RGBE: a shared exponent, 8-bit mantissas.
+    const float tol = fmt == "jpg" ? 0.03f : (fmt == "hdr" ? 0.004f : (fmt == "exr" ? 1e-3f : 0.5f / 255));
+    for (const float* p : {&r.f[0], &r.f[(1 * 4 + 3) * 3]}) {  // file (0, 0) and (3, 1): raster rows 2, 1
+        EXPECT_NEAR(p[0], enc(0.5f), tol) << fmt;
+        EXPECT_NEAR(p[1], enc(0.25f), tol) << fmt;
+        EXPECT_NEAR(p[2], enc(0.125f), tol) << fmt;
+    }
+    EXPECT_NEAR(r.f[(2 * 4 + 2) * 3 + 2], 1.0f, tol) << fmt;  // file row 2 is raster row 0
+    EXPECT_EQ(listing(), std::vector<std::string>{"a." + fmt});
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, EveryFormat, ::testing::Values("exr", "tif", "png", "jpg", "hdr", "rgb", "ppm"));
+
+TEST_F(ImageWrite, MentalRayOnlyFormatsAreLocatedErrors) {
+    Camera cam;
+    cam.outputs.push_back(output("rgba", "ct", path("a.ct")));
+    cam.outputs.push_back(output("rgba", "qntpal", path("a.yuv")));
+    EXPECT_FALSE(write(cam));
+    ASSERT_EQ(ids(), (std::vector<std::string>{"output-format", "output-format"}));
+    EXPECT_EQ(diags.all()[0].location.line, 7u);
+    EXPECT_NE(diags.all()[0].message.find("'ct'"), std::string::npos);
+    EXPECT_TRUE(listing().empty());
+}
+
+TEST_F(ImageWrite, OutputShadersRunBetweenFileOutputs) {
+    Camera cam;
+    cam.outputs.push_back(output("rgba_fp", "exr", path("before.exr")));
+    Output shader;
+    shader.is_shader = true;
+    cam.outputs.push_back(shader);
+    cam.outputs.push_back(output("rgba_fp", "exr", path("after.exr")));
+    cam.outputs.push_back(shader);
+    OutputOptions opt;
+    std::vector<size_t> calls;
+    opt.run_output_shader = [&](size_t ordinal) {
+        calls.push_back(ordinal);
+        // What an inverting output shader does: c = 1 - c (alpha kept).
+        for (miColor& c : img.color) c = {1 - c.r, 1 - c.g, 1 - c.b, c.a};
+        return ordinal == 0;  // the second "fails"
+    };
+    EXPECT_FALSE(write_outputs(cam, img, opt, diags));
+    EXPECT_EQ(calls, (std::vector<size_t>{0, 1}));
+    const Read before = read(path("before.exr")), after = read(path("after.exr"));
+    // File (1, 0) is raster (1, 2): red 0.25 before, 0.75 after.
+    EXPECT_EQ(before.f[4], 0.25f);
+    EXPECT_EQ(after.f[4], 0.75f);
+    EXPECT_EQ(after.f[7], 0.5f);  // alpha unchanged
+}
+
+TEST_F(ImageWrite, FramebufferStatementFilesAreWrittenLast) {
+    add_users(img);
+    Camera cam;
+    Framebuffer fb;
+    fb.name = "diffuse";
+    fb.loc = {1, 9, 3, 0};
+    Setting name;
+    name.key = "filename";
+    Value v;
+    v.kind = ValueKind::string;
+    v.text = path("diffuse.exr");
+    name.args.push_back(v);
+    fb.attributes.push_back(name);
+    cam.framebuffers.push_back(fb);
+    Output shader;
+    shader.is_shader = true;
+    cam.outputs.push_back(shader);
+    OutputOptions opt;
+    bool ran = false;
+    opt.run_output_shader = [&](size_t) {
+        ran = true;
+        img.user[1].data[0] = 42;  // raster (0, 0): the last file row
+        return true;
+    };
+    ASSERT_TRUE(write_outputs(cam, img, opt, diags)) << (diags.all().empty() ? "" : diags.all()[0].message);
+    EXPECT_TRUE(ran);
+    const Read r = read(path("diffuse.exr"));
+    ASSERT_EQ(r.spec.nchannels, 3);
+    EXPECT_EQ(r.f[size_t(2 * 4) * 3], 42.0f);  // after output shading
+}
