@@ -328,7 +328,8 @@ bool Parser::option_item(Options& o, bool mi1_view) {
     // `caustic on` and `caustic 3` set different things (the switch and the mode bits).
     if (std::string_view(form->args) == "b|i" && !s.args.empty() && s.args[0].kind == ValueKind::number)
         s.key += " mode";
-    auto it = find_setting(o.settings, s.key);
+    // `frame buffer n` statements are one per buffer n, all kept (the last of an n wins later).
+    auto it = s.key == "frame buffer" ? o.settings.end() : find_setting(o.settings, s.key);
     if (it != o.settings.end()) *it = std::move(s);
     else o.settings.push_back(std::move(s));
     return true;

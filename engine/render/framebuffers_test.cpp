@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/host/thread_context.h"
+#include "parser/reader.h"
 
 using namespace mirage;
 
@@ -287,4 +288,38 @@ TEST_F(PixelsTest, StoreRejectsUnknownIndices) {
     EXPECT_TRUE(fb.store().put(0, &c));
     EXPECT_TRUE(fb.store().get(0, &back));
     EXPECT_EQ(back.r, 1.0f);
+}
+
+// ---------------------------------------------------------------- from .mi text
+
+TEST_F(LayoutTest, FromSceneText) {
+    Database db;
+    ReaderOptions ro;
+    ro.use_env_include_path = false;
+    Reader reader(db, files, diags, ro);
+    const std::string text =
+        "options \"opt\" frame buffer 0 \"rgba\" frame buffer 2 \"+s_fp\" end options\n"
+        "camera \"cam\"\n"
+        "    framebuffer \"spec\" datatype \"rgb_h\" filtering off filename \"spec.exr\" filetype \"exr\"\n"
+        "    framebuffer \"bad\" datatype \"quaternion\"\n"
+        "    output \"-fb2\" \"exr\" \"s.exr\"\n"
+        "end camera\n";
+    ASSERT_TRUE(reader.read_string("fb.mi", text));
+    const Options* opt = db.find_as<Options>("opt", ElementKind::options);
+    const Camera* cam = db.find_as<Camera>("cam", ElementKind::camera);
+    ASSERT_TRUE(opt && cam);
+    FramebufferLayout l;
+    EXPECT_FALSE(framebuffer_layout(*cam, opt, l, diags));
+    ASSERT_EQ(ids(), std::vector<std::string>{"framebuffer-type"});
+    EXPECT_EQ(diags.all()[0].location.line, 4u);
+    EXPECT_EQ(diags.all()[0].location.column, 32u);  // the datatype string
+    ASSERT_EQ(l.user.size(), 3u);  // both `frame buffer` statements are kept
+    EXPECT_EQ(l.user[0].name, "fb0");
+    EXPECT_EQ(l.user[1].name, "fb2");
+    EXPECT_EQ(l.user[1].type.data, FbData::scalar);
+    EXPECT_FALSE(l.user[1].filtered);  // the output's '-' overrides the '+' of the declaration
+    EXPECT_EQ(l.user[2].name, "spec");
+    EXPECT_EQ(l.user[2].index, 3);
+    EXPECT_EQ(l.user[2].type.depth, FbDepth::half);
+    EXPECT_FALSE(l.user[2].filtered);
 }
