@@ -2,6 +2,7 @@
 #include "engine/render/framebuffers.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 
@@ -30,6 +31,25 @@ bool parse_signed_type(std::string text, FbType& type, bool& filtered) {
 }
 
 const char* kTypeList = "rgba, rgb, a, s (each with _16, _h or _fp), z, n, m, tag, coverage";
+
+// mental ray types mirage does not produce: a warning and no buffer, not an error (the scene is
+// valid mental ray; shaders writing them get miFALSE from mi_fb_put).
+bool known_unproduced(std::string t) {
+    if (!t.empty() && (t[0] == '+' || t[0] == '-')) t.erase(0, 1);
+    for (char& c : t) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return t == "bit" || t == "vta" || t == "vts" || t == "rgbe";
+}
+
+// Reports a type parse_signed_type refused; true if that is an error.
+bool report_type(Diagnostics& diags, const SourceLocation& loc, const std::string& what, const std::string& type) {
+    if (known_unproduced(type)) {
+        diags.warning(loc, "framebuffer-unsupported",
+                      what + "mirage does not produce the mental ray frame buffer type '" + type + "'; no buffer is made");
+        return false;
+    }
+    diags.error(loc, "framebuffer-type", what + "unknown frame buffer type '" + type + "' (mirage has " + kTypeList + ")");
+    return true;
+}
 
 const Setting* fb_attribute(const Framebuffer& fb, const char* key) {
     const Setting* r = nullptr;
@@ -134,9 +154,7 @@ bool framebuffer_layout(const Camera& camera, const Options* options, Framebuffe
             s.user = true;
             const std::string type = st.args.size() > 1 ? st.args[1].text : std::string("rgba");
             if (!parse_signed_type(type, s.type, s.filtered)) {
-                diags.error(st.args.size() > 1 ? st.args[1].loc : st.loc, "framebuffer-type",
-                            "unknown frame buffer type '" + type + "' (mirage has " + kTypeList + ")");
-                ok = false;
+                if (report_type(diags, st.args.size() > 1 ? st.args[1].loc : st.loc, "", type)) ok = false;
                 continue;
             }
             set_user(std::move(s));
@@ -152,9 +170,7 @@ bool framebuffer_layout(const Camera& camera, const Options* options, Framebuffe
         s.loc = fb.loc;
         s.name = fb.name;
         if (!parse_signed_type(type, s.type, s.filtered)) {
-            diags.error(dt ? dt->args[0].loc : fb.loc, "framebuffer-type",
-                        "framebuffer '" + fb.name + "': unknown datatype '" + type + "' (mirage has " + kTypeList + ")");
-            ok = false;
+            if (report_type(diags, dt ? dt->args[0].loc : fb.loc, "framebuffer '" + fb.name + "': ", type)) ok = false;
             continue;
         }
         s.filtered = fb_flag(fb, "filtering", s.filtered) && s.type.data != FbData::tag;

@@ -13,7 +13,8 @@
 // A `+` or `-` before a type (`"+rgba_fp"`) and `filtering on|off` say whether the buffer is
 // filtered. Default: colour and scalar types filtered, z n m tag coverage not (mental ray's
 // "frontmost sample" buffers). Tag buffers are never filtered (an average label means nothing).
-// Errors: [framebuffer-type] an unknown datatype, [framebuffer-index] an index out of range.
+// Errors: [framebuffer-type] an unknown datatype, [framebuffer-index] an index out of range;
+// warning [framebuffer-unsupported] for mental ray types mirage lacks (bit, vta, vts, rgbe).
 //
 // Samples. Shaders store the current eye sample's value with mi_fb_put into the thread's
 // FramebufferStore (engine/host/framebuffer_store.h). FramebufferPixels folds each sample into

@@ -158,8 +158,24 @@ TEST_F(LayoutTest, UnknownDatatypeIsLocated) {
     EXPECT_EQ(diags.all()[0].location.column, 20u);
     EXPECT_NE(diags.all()[0].message.find("'vector'"), std::string::npos);
     EXPECT_EQ(diags.all()[1].location.column, 27u);
-    EXPECT_NE(diags.all()[1].message.find("framebuffer 'x'"), std::string::npos);
+    EXPECT_NE(diags.all()[1].message.find("framebuffer 'x': unknown frame buffer type 'rgba_32'"), std::string::npos);
     EXPECT_TRUE(l.user.empty());
+}
+
+TEST_F(LayoutTest, MentalRayTypesMirageLacksAreWarnings) {
+    Camera cam;
+    cam.framebuffers.push_back(named("v", {{"datatype", text_value("vta", 27)}}));
+    cam.framebuffers.push_back(named("ok", {{"datatype", text_value("rgba")}}));
+    Options opt;
+    opt.settings.push_back(old_buffer(0, "+rgbe", 4));
+    FramebufferLayout l;
+    EXPECT_TRUE(framebuffer_layout(cam, &opt, l, diags));
+    EXPECT_EQ(ids(), (std::vector<std::string>{"framebuffer-unsupported", "framebuffer-unsupported"}));
+    EXPECT_EQ(diags.all()[0].severity, Severity::warning);
+    EXPECT_NE(diags.all()[1].message.find("'vta'"), std::string::npos);
+    ASSERT_EQ(l.user.size(), 1u);
+    EXPECT_EQ(l.user[0].name, "ok");
+    EXPECT_EQ(l.user[0].index, 0);
 }
 
 TEST_F(LayoutTest, IndexOutOfRange) {

@@ -218,6 +218,7 @@ bool resolve_source(const FrameImage& img, const std::string& type_text, Source&
         return true;
     }
     if (!parse_fb_type(type, src.type)) return false;
+    if (img.color.empty()) return true;  // an empty image: check() reports it
     switch (src.type.data) {
         case FbData::rgba:
         case FbData::rgb: src.f = &img.color[0].r, src.stride = 4; break;
