@@ -17,6 +17,7 @@
 #include "engine/host/thread_context.h"
 #include "engine/render/camera_model.h"
 #include "engine/render/embree_scene.h"
+#include "engine/render/framebuffers.h"
 #include "engine/render/image.h"
 #include "engine/render/renderer.h"
 
@@ -180,6 +181,8 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
     ro.threads = threads;
     ShaderRuntime runtime(db, flat, libraries, ro, diags);
     if (!runtime.build()) return false;
+    FramebufferLayout fb_layout;
+    if (!framebuffer_layout(*flat.camera, flat.options, fb_layout, diags)) return false;
 
     Device device;
     if (!device.device) {
@@ -206,6 +209,7 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
     settings.samples_min = options.samples_min;
     settings.samples_max = options.samples_max;
     std::copy(options.region, options.region + 4, settings.region);
+    settings.framebuffers = &fb_layout;
     Renderer renderer(runtime, scene, camera, settings);
     runtime.set_trace_hooks(renderer.hooks());
 
@@ -217,6 +221,7 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
     rusage usage_before{};
     getrusage(RUSAGE_SELF, &usage_before);
     FrameImage image;
+    fb_layout.add_user_buffers(image);
     bool rendered;
     {
         ProgressReporter progress(renderer, options.quiet ? 0 : options.verbosity);
@@ -224,7 +229,6 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
     }
     if (render_abort_requested())
         log_message(LogLevel::warning, "the render was stopped; writing the pixels done so far");
-    runtime.exit_shaders(main_ctx);
 
     const RenderStats& st = renderer.stats();
     if (!options.quiet && options.verbosity >= 5)
@@ -237,8 +241,17 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
     OutputOptions oo;
     oo.override_path = options.output;
     oo.scene_path = options.scene_path;
-    // A stopped render still writes what it has (the outputs are replaced atomically).
+    oo.camera_name = flat.camera->name;
+    oo.render_seconds = st.seconds;
+    oo.samples = renderer.sampling_description();
+    oo.filter = renderer.filter_description();
+    oo.run_output_shader = [&](size_t i) {
+        return run_output_shader(runtime, runtime.output_shaders().at(i), image, main_ctx);
+    };
+    // A stopped render still writes what it has (the outputs are replaced atomically). Output
+    // shaders run before the shaders' _exit.
     const bool written = write_outputs(*flat.camera, image, oo, diags);
+    runtime.exit_shaders(main_ctx);
     return rendered && written;
 }
 

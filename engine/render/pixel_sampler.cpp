@@ -72,12 +72,12 @@ uint32_t pixel_seed(int x, int y) { return qmc::hash32(uint32_t(x) * 0x9e3779b1u
 std::string SamplingSettings::description() const {
     char buf[160];
     if (unified)
-        std::snprintf(buf, sizeof buf, "unified %d..%d quality %g, %s", count_min, count_max, double(quality[0]),
-                      filter.description().c_str());
+        std::snprintf(buf, sizeof buf, "unified %d..%d quality %g %g %g %g", count_min, count_max, double(quality[0]),
+                      double(quality[1]), double(quality[2]), double(quality[3]));
     else
-        std::snprintf(buf, sizeof buf, "classic %d..%d, contrast %g %g %g %g, %s", 1 << (2 * level_min),
+        std::snprintf(buf, sizeof buf, "classic %d..%d contrast %g %g %g %g", 1 << (2 * level_min),
                       1 << (2 * level_max), double(contrast[0]), double(contrast[1]), double(contrast[2]),
-                      double(contrast[3]), filter.description().c_str());
+                      double(contrast[3]));
     return buf;
 }
 
@@ -146,7 +146,14 @@ void PixelSampler::take_samples(Worker& w, int x, int y, int first, int count) {
             e.normal = first_hit->normal;
             e.point = first_hit->point;
             e.label = first_hit->label;
+            const miVector& mv = first_hit->motion;
+            if (mv.x != 0 || mv.y != 0 || mv.z != 0) {
+                const miVector moved{e.point.x + mv.x, e.point.y + mv.y, e.point.z + mv.z};
+                float x0, y0, x1, y1;
+                if (camera_.to_raster(e.point, x0, y0) && camera_.to_raster(moved, x1, y1)) e.motion = {x1 - x0, y1 - y0, 0};
+            }
         }
+        if (w.framebuffers) w.framebuffers->end_sample(w.ctx, 1.0f, s.raster_x, s.raster_y);
         w.samples.push_back(e);
         w.ctx.arena.release(mark);
     }
@@ -156,6 +163,7 @@ void PixelSampler::take_samples(Worker& w, int x, int y, int first, int count) {
 int PixelSampler::sample_pixel(Worker& w, int x, int y) {
     const SamplingSettings& st = settings_;
     w.samples.clear();
+    if (w.framebuffers) w.framebuffers->begin_pixel(w.ctx, x, y);
     if (!st.unified) {
         int level = st.level_min;
         if (level == 0 && st.level_max > 0) level = 1;
@@ -242,6 +250,8 @@ void PixelSampler::render_tile(Worker& w, int x0, int y0, int x1, int y1, FrameI
                 image.depth[i] = best ? best->depth : 0;
                 image.normal[i] = best ? best->normal : miVector{0, 0, 0};
                 image.label[i] = best ? best->label : 0;
+                image.motion[i] = best ? best->motion : miVector{0, 0, 0};
+                if (w.framebuffers) w.framebuffers->end_pixel(w.ctx, px, py, image);
                 w.stats.samples += uint64_t(n);
             }
             // The tile pixels this pixel's samples can reach.

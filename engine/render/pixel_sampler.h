@@ -43,7 +43,8 @@ struct SamplingSettings {
     int window[4] = {0, 0, 0, 0};  // xl yl xh yh: the pixels that may be sampled (margins stop here)
 
     int max_samples_per_pixel() const { return unified ? count_max : 1 << (2 * level_max); }
-    // "classic 4..16, mitchell 4 4" / "unified 1..100 quality 1, box 1 1": for logs and metadata.
+    // "classic 4..16 contrast 0.1 0.1 0.1 0.1" / "unified 1..100 quality 1 1 1 1" (samples per
+    // pixel): for logs and metadata. The filter describes itself.
     std::string description() const;
 };
 

@@ -9,6 +9,7 @@
 
 #include "engine/host/thread_context.h"
 #include "engine/render/embree_scene.h"
+#include "engine/render/framebuffers.h"
 #include "shader.h"
 
 namespace mirage {
@@ -48,6 +49,7 @@ struct EyeSample {
     bool hit;
     float depth;   // camera-space distance along -z of the first hit
     miVector normal, point;
+    miVector motion;  // raster-space motion of the first hit over the shutter (pixels)
     uint32_t label;
 };
 
@@ -67,6 +69,7 @@ struct Worker {
     std::vector<RayRecord>* rays = nullptr;  // when recording (RenderSettings::record_rays)
     std::vector<EyeSample> samples;  // the pixel being sampled (reused: no allocation when warm)
     std::vector<FilterSum> sums;     // the tile being filtered
+    std::unique_ptr<FramebufferPixels> framebuffers;  // user frame buffers (mi_fb_put), if the job has any
 
     HitStorage* hit_storage() {
         if (next_storage == storage.size()) storage.push_back(std::make_unique<HitStorage>());

@@ -67,6 +67,7 @@ bool Renderer::render(FrameImage& image) {
                          sampling_settings(r.runtime.scene().options, cam, r.settings.samples_min, r.settings.samples_max));
     max_samples_ = sampler.settings().max_samples_per_pixel();
     sampling_description_ = sampler.settings().description();
+    filter_description_ = sampler.settings().filter.description();
 
     int x0 = std::max(0, cam.window.xl), y0 = std::max(0, cam.window.yl);
     int x1 = std::min(cam.x_resolution, cam.window.xh), y1 = std::min(cam.y_resolution, cam.window.yh);
@@ -89,6 +90,8 @@ bool Renderer::render(FrameImage& image) {
         workers.back()->ctx.runtime = &r.runtime;
         workers.back()->ctx.renderer_data = workers.back().get();
         if (r.settings.record_rays) workers.back()->rays = &recorded[size_t(t)];
+        if (r.settings.framebuffers && !r.settings.framebuffers->user.empty())
+            workers.back()->framebuffers = std::make_unique<FramebufferPixels>(*r.settings.framebuffers);
     }
     // Tiles render their filter margin too: wider filters get larger tiles to keep that small.
     const PixelFilter& filter = sampler.settings().filter;

@@ -28,6 +28,8 @@ struct RenderSettings {
     // When set, every Embree query the render makes is appended here (in no particular order),
     // for replaying through bare Embree (bench/).
     std::vector<RayRecord>* record_rays = nullptr;
+    // The job's frame buffers; with user buffers, mi_fb_put values are gathered per pixel.
+    const FramebufferLayout* framebuffers = nullptr;
 };
 
 class Renderer {
@@ -50,13 +52,14 @@ public:
     int max_samples_per_pixel() const { return max_samples_; }
     // The sampling mode, counts and filter of the last render (pixel_sampler.h), for logs and metadata.
     const std::string& sampling_description() const { return sampling_description_; }
+    const std::string& filter_description() const { return filter_description_; }
 
 private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
     RenderStats stats_;
     int max_samples_ = 1;
-    std::string sampling_description_;
+    std::string sampling_description_, filter_description_;
 };
 
 }  // namespace mirage

@@ -17,6 +17,8 @@ function(render_test_shader name source)
 endfunction()
 render_test_shader(trace_shaders ${CMAKE_CURRENT_SOURCE_DIR}/shaders/trace_shaders.c)
 render_test_shader(crash_shader ${PROJECT_SOURCE_DIR}/tests/cli/crash_shader.c)
+render_test_shader(output_invert ${CMAKE_CURRENT_SOURCE_DIR}/shaders/output_invert.c)
+render_test_shader(fb_writer ${CMAKE_CURRENT_SOURCE_DIR}/shaders/fb_writer.c)
 add_custom_target(render_test_shaders DEPENDS ${render_test_shaders})
 
 add_executable(render_picture_tests
@@ -24,7 +26,9 @@ add_executable(render_picture_tests
   render_area_light_test.cpp
   render_camera_test.cpp
   render_command_test.cpp
+  render_framebuffer_test.cpp
   render_interrupt_test.cpp
+  render_output_shader_test.cpp
   render_regression_test.cpp
   render_sampling_test.cpp
   render_tracing_test.cpp
@@ -36,7 +40,9 @@ target_compile_definitions(render_picture_tests PRIVATE
   MIRAGE_BINARY="$<TARGET_FILE:mirage>"
   # Every test shader is in one folder; each suite names it its own way.
   MIRAGE_TRACE_SHADER_DIR="${render_test_shader_dir}"
-  MIRAGE_CLI_SHADER_DIR="${render_test_shader_dir}")
+  MIRAGE_CLI_SHADER_DIR="${render_test_shader_dir}"
+  MIRAGE_OUTPUT_SHADER_DIR="${render_test_shader_dir}"
+  MIRAGE_FB_SHADER_DIR="${render_test_shader_dir}")
 add_dependencies(render_picture_tests mirage mirage_base_shaders mirage_base_mi render_test_shaders)
 mirage_target_warnings(render_picture_tests)
 gtest_discover_tests(render_picture_tests TEST_PREFIX "render." DISCOVERY_TIMEOUT 60)
