@@ -33,3 +33,11 @@ add_dependencies(bench_shader_call bench_shader_call_plugin)
 target_compile_definitions(bench_shader_call PRIVATE
   MIRAGE_BENCH_PLUGIN_DIR="$<TARGET_FILE_DIR:bench_shader_call_plugin>")
 mirage_target_warnings(bench_shader_call)
+
+# Render time against the same rays through bare Embree (bench_render.cpp, ray_replay.h), and
+# the side-by-side with Embree's pathtracer tutorial (run_embree_comparison.sh). Measured by
+# hand in a Release build, never run by CI.
+add_executable(bench_render bench_render.cpp ray_replay.cpp)
+target_link_libraries(bench_render PRIVATE mirage::parser mirage::host mirage::render mirage::dep::tbb CLI11::CLI11)
+mirage_shader_host(bench_render)
+mirage_target_warnings(bench_render)
