@@ -7,9 +7,12 @@
 //   render wall     best of --runs renders without recording (the mirage render time)
 //   replay wall     best of --runs replays of the recorded stream, interleaved with the renders
 //                   so that the VM's drift hits both alike
-//   Embree share    replay / render (issue target >= 50 %)
+//   Embree share    replay / render (issue target >= 50 %), of the best wall and best CPU times,
+//                   and the median over the runs of each run's own replay / render (robust
+//                   against drift between runs)
 //   rays by kind    queries per kind, bare-Embree Mrays/s of each kind replayed alone, and the
-//                   render's rays of that kind per second of render wall time
+//                   render's rays of that kind per second of render time; per wall second and
+//                   per CPU second (all threads)
 //
 // Usage: bench_render [--threads N] [--samples L] [--resolution W H] [--runs N] [-o IMAGE]
 //                     [--no-replay] [-L DIR] SCENE.mi
@@ -103,6 +106,13 @@ bool render_once(Job& job, std::vector<RayRecord>* record, FrameImage& image, Ti
     return ok;
 }
 
+double median(std::vector<double> v) {
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 uint64_t kind_count(const RenderStats& st, bench::RayKind k) {
     switch (k) {
         case bench::RayKind::eye: return st.eye_rays;
@@ -171,9 +181,10 @@ bool run_bench(const Database& db, const FlatScene& flat, ShaderLibraries& libra
     const size_t tasks = size_t((w + tile - 1) / tile) * size_t((h + tile - 1) / tile);
 
     Timing best_render{1e30, 1e30}, best_replay{1e30, 1e30};
-    double best_kind[kKinds];
+    double best_kind[kKinds], best_kind_cpu[kKinds];
     std::fill(best_kind, best_kind + kKinds, 1e30);
-    std::vector<double> render_walls, replay_walls;
+    std::fill(best_kind_cpu, best_kind_cpu + kKinds, 1e30);
+    std::vector<double> render_walls, pair_wall_shares, pair_cpu_shares;
     bench::ReplayResult last_replay;
     for (int run = 0; run < o.runs && ok; ++run) {
         ok = render_once(job, nullptr, image, t, stats) && ok;
@@ -182,13 +193,16 @@ bool run_bench(const Database& db, const FlatScene& flat, ShaderLibraries& libra
         best_render.cpu = std::min(best_render.cpu, t.cpu);
         if (!o.replay) continue;
         last_replay = bench::replay_rays(scene.scene(), rays, threads, tasks);
-        replay_walls.push_back(last_replay.wall_seconds);
+        pair_wall_shares.push_back(last_replay.wall_seconds / t.wall);
+        pair_cpu_shares.push_back(last_replay.cpu_seconds / t.cpu);
         best_replay.wall = std::min(best_replay.wall, last_replay.wall_seconds);
         best_replay.cpu = std::min(best_replay.cpu, last_replay.cpu_seconds);
-        for (int k = 0; k < kKinds; ++k)
-            if (!by_kind[k].empty())
-                best_kind[k] = std::min(best_kind[k], bench::replay_rays(scene.scene(), by_kind[k], threads,
-                                                                         tasks).wall_seconds);
+        for (int k = 0; k < kKinds; ++k) {
+            if (by_kind[k].empty()) continue;
+            const bench::ReplayResult kr = bench::replay_rays(scene.scene(), by_kind[k], threads, tasks);
+            best_kind[k] = std::min(best_kind[k], kr.wall_seconds);
+            best_kind_cpu[k] = std::min(best_kind_cpu[k], kr.cpu_seconds);
+        }
     }
     runtime.exit_shaders(main_ctx);
     if (!ok) {
@@ -213,24 +227,34 @@ bool run_bench(const Database& db, const FlatScene& flat, ShaderLibraries& libra
                     (unsigned long long)rays.size(), (unsigned long long)last_replay.hits);
         std::printf("share       Embree share = replay / render = %.1f %% wall, %.1f %% cpu (target >= 50 %%)\n",
                     100 * best_replay.wall / best_render.wall, 100 * best_replay.cpu / best_render.cpu);
-        std::printf("\n%-12s %12s %12s %18s %18s\n", "kind", "rays", "queries", "Embree Mrays/s", "render Mrays/s");
+        std::printf("            median of the runs' own replay / render: %.1f %% wall, %.1f %% cpu\n",
+                    100 * median(pair_wall_shares), 100 * median(pair_cpu_shares));
+        std::printf("\n%-12s %10s %10s %16s %16s %14s %14s\n", "kind", "rays", "queries", "Embree Mrays/s",
+                    "render Mrays/s", "Embree per", "render per");
+        std::printf("%-12s %10s %10s %16s %16s %14s %14s\n", "", "", "", "(wall)", "(wall)", "cpu-s (M)",
+                    "cpu-s (M)");
         for (int k = 0; k < kKinds; ++k) {
             const uint64_t n = kind_count(stats, bench::RayKind(k));
             if (!n && by_kind[k].empty()) continue;
-            std::printf("%-12s %12llu %12zu %18.2f %18.2f\n", std::string(bench::kind_name(bench::RayKind(k))).c_str(),
-                        (unsigned long long)n, by_kind[k].size(),
-                        by_kind[k].empty() ? 0.0 : double(by_kind[k].size()) / best_kind[k] / 1e6,
-                        double(n) / best_render.wall / 1e6);
+            const double q = double(by_kind[k].size());
+            std::printf("%-12s %10llu %10zu %16.2f %16.2f %14.2f %14.2f\n",
+                        std::string(bench::kind_name(bench::RayKind(k))).c_str(), (unsigned long long)n,
+                        by_kind[k].size(), q ? q / best_kind[k] / 1e6 : 0.0, double(n) / best_render.wall / 1e6,
+                        q ? q / best_kind_cpu[k] / 1e6 : 0.0, double(n) / best_render.cpu / 1e6);
         }
         std::printf("(rays: the renderer's count of traced rays; queries: Embree calls, which also count the\n"
-                    " re-queries past culled faces and past shadow-shader occluders)\n");
+                    " re-queries past culled faces and past shadow-shader occluders. Embree: each kind's queries\n"
+                    " replayed alone; render: the kind's rays over the whole render's time. Per cpu-s: millions\n"
+                    " per second of process CPU time, all threads together)\n");
     }
     std::printf("\nRESULT threads=%d width=%d height=%d samples=%llu rays=%llu render_wall=%.6f render_cpu=%.6f",
                 threads, w, h, (unsigned long long)stats.samples, (unsigned long long)stats.rays(), best_render.wall,
                 best_render.cpu);
     if (o.replay)
-        std::printf(" replay_wall=%.6f replay_cpu=%.6f queries=%zu share=%.4f", best_replay.wall, best_replay.cpu,
-                    rays.size(), best_replay.wall / best_render.wall);
+        std::printf(" replay_wall=%.6f replay_cpu=%.6f queries=%zu share=%.4f share_cpu=%.4f share_median=%.4f"
+                    " share_cpu_median=%.4f",
+                    best_replay.wall, best_replay.cpu, rays.size(), best_replay.wall / best_render.wall,
+                    best_replay.cpu / best_render.cpu, median(pair_wall_shares), median(pair_cpu_shares));
     std::printf("\n");
 
     if (!o.output.empty()) {

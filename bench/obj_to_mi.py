@@ -16,10 +16,11 @@ Correspondence (what pathtracer --max-path-length 1 computes, and the .mi that d
   -pointlight P I           a point light at P (mib_light_point, "shadow" on). pathtracer's point
                             light falls off as I / d^2 and its OBJ diffuse BRDF is Kd / pi;
                             mib_light_point has no inverse-square falloff, so its colour is
-                            I / (pi d_ref^2), d_ref the distance from the light straight down to
-                            the lowest vertex: the two pictures agree where the light is
-                            overhead and differ by (d_ref / d)^2 elsewhere. The work per pixel is
-                            the same: one eye ray, one shadow ray per visible hit.
+                            I / (pi d_ref^2), d_ref the height of the light above the lowest
+                            vertex (the floor): the shading agrees at distance d_ref from the
+                            light and differs by (d_ref / d)^2 elsewhere, so the pictures match in
+                            view, geometry and shadow outlines but not in brightness. The work
+                            per sample is the same: one eye ray, one shadow ray per lit hit.
   -vp -vi -vu -fov          the camera instance: eye at vp looking at vi with up vu (pathtracer is
                             right-handed by default); mental ray cameras look down -z with +y up,
                             so camera x = normalize(up x back), y = back x x, z = back =
