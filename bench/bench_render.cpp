@@ -298,6 +298,7 @@ int main(int argc, char** argv) {
     Database db;
     Reader reader(db, sources, diags, ro);
     const bool read = reader.read_file(o.scene);
-    if (!done) std::cerr << "bench_render: " << o.scene << " has no render statement\n";
+    if (!done && read && diags.error_count() == 0)
+        std::cerr << "bench_render: " << o.scene << " has no render statement\n";
     return read && ok && diags.error_count() == 0 ? 0 : 1;
 }
