@@ -712,9 +712,13 @@ void ShaderRuntime::build_camera_and_options() {
     if (const Setting* sh = find_setting(o, "shadow"); sh && !sh->args.empty()) {
         const Value& a = sh->args[0];
         const std::string w = a.kind == ValueKind::string ? a.text : (a.kind == ValueKind::boolean ? (a.boolean ? "on" : "off") : "");
+        // mi1 views: `shadow sort on|off`, `shadow segments on|off` (off: plain shadows).
+        const bool second_off = sh->args.size() >= 2 &&
+                                ((sh->args[1].kind == ValueKind::boolean && !sh->args[1].boolean) ||
+                                 (sh->args[1].kind == ValueKind::string && sh->args[1].text == "off"));
         if (w == "off" || w == "false") options_.shadow = 0;
-        else if (w == "sort") options_.shadow = 's';
-        else if (w == "segments") options_.shadow = 'e';
+        else if (w == "sort" && !second_off) options_.shadow = 'l';
+        else if (w == "segments" && !second_off) options_.shadow = 's';
     }
     options_.render_space = 'w';  // mirage shades in world space (mi1: the frame's camera space)
     options_.luminance_weight = {0.299f, 0.587f, 0.114f, 0};

@@ -87,9 +87,8 @@ struct EmbreeScene::Impl {
     std::vector<InstanceRecord> instances;  // by instID
     size_t triangles = 0;
     // Reused while triangulating.
-    TriangulateScratch scratch;
-    std::vector<Vec3f> loop_points;
-    std::vector<uint32_t> loop_ends, local;
+    GroupTriangulator triangulator;
+    std::vector<GroupTriangle> group_triangles;
 
     Impl(RTCDevice d, const Database& b, const FlatScene& s, Diagnostics& g) : device(d), db(b), flat(s), diags(g) {}
 
@@ -126,50 +125,21 @@ struct EmbreeScene::Impl {
         return true;
     }
 
-    void add_triangle(Geometry& geo, const Group& g, uint32_t a, uint32_t b, uint32_t c, uint32_t material) {
-        const uint32_t s = g.layout.stride();
-        const uint32_t pa = g.vertices[size_t(a) * s], pb = g.vertices[size_t(b) * s], pc = g.vertices[size_t(c) * s];
-        if (!has_area(g.vectors[pa], g.vectors[pb], g.vectors[pc])) return;
-        geo.positions.insert(geo.positions.end(), {pa, pb, pc});
-        geo.vertices.insert(geo.vertices.end(), {a, b, c});
-        geo.materials.push_back(material);
-    }
-
+    // The group's triangles (engine/scene/triangulate.h), as vector indices for Embree and
+    // vertex indices for the shading state.
     void triangulate_group(Geometry& geo, const Group& g) {
-        const uint32_t nv = g.vertex_count(), s = g.layout.stride();
-        for (const Polygon& p : g.polygons) {
-            if (p.loop_count == 0 || size_t(p.first_loop) + p.loop_count > g.loop_ends.size()) continue;
-            const uint32_t begin = p.first_loop ? g.loop_ends[p.first_loop - 1] : 0;
-            const uint32_t end = g.loop_ends[p.first_loop + p.loop_count - 1];
-            if (end > g.indices.size() || begin >= end) continue;
-            bool ok = true;
-            for (uint32_t i = begin; i < end && ok; ++i) ok = g.indices[i] < nv;
-            if (!ok) continue;
-            const uint32_t* idx = g.indices.data() + begin;
-            const uint32_t outer = g.loop_ends[p.first_loop] - begin;
-            if (p.kind == PolygonKind::strip) {
-                for (uint32_t i = 0; i + 2 < outer; ++i) {
-                    if (i % 2) add_triangle(geo, g, idx[i + 1], idx[i], idx[i + 2], p.material);
-                    else add_triangle(geo, g, idx[i], idx[i + 1], idx[i + 2], p.material);
-                }
-                continue;
+        group_triangles.clear();
+        triangulator.triangulate(g, group_triangles);
+        const uint32_t s = g.layout.stride();
+        geo.positions.reserve(group_triangles.size() * 3);
+        geo.vertices.reserve(group_triangles.size() * 3);
+        geo.materials.reserve(group_triangles.size());
+        for (const GroupTriangle& t : group_triangles) {
+            for (uint32_t v : t.vertex) {
+                geo.positions.push_back(g.vertices[size_t(v) * s]);
+                geo.vertices.push_back(v);
             }
-            if (p.kind == PolygonKind::fan) {
-                for (uint32_t i = 1; i + 1 < outer; ++i) add_triangle(geo, g, idx[0], idx[i], idx[i + 1], p.material);
-                continue;
-            }
-            if (p.loop_count == 1 && outer == 3) {
-                add_triangle(geo, g, idx[0], idx[1], idx[2], p.material);
-                continue;
-            }
-            loop_points.clear();
-            for (uint32_t i = begin; i < end; ++i) loop_points.push_back(g.vectors[g.vertices[size_t(g.indices[i]) * s]]);
-            loop_ends.clear();
-            for (uint32_t l = 0; l < p.loop_count; ++l) loop_ends.push_back(g.loop_ends[p.first_loop + l] - begin);
-            local.clear();
-            triangulate(loop_points, loop_ends, scratch, local);
-            for (size_t t = 0; t + 2 < local.size(); t += 3)
-                add_triangle(geo, g, idx[local[t]], idx[local[t + 1]], idx[local[t + 2]], p.material);
+            geo.materials.push_back(t.material);
         }
         geo.triangles = static_cast<uint32_t>(geo.materials.size());
     }

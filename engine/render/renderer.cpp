@@ -89,7 +89,11 @@ bool Renderer::render(FrameImage& image) {
         workers.back()->ctx.thread = t;
         workers.back()->ctx.runtime = &r.runtime;
         workers.back()->ctx.renderer_data = workers.back().get();
-        if (r.settings.record_rays) workers.back()->rays = &recorded[size_t(t)];
+        if (r.settings.record_rays) {
+            // Grown geometrically from a large start: recording must not dominate the render.
+            recorded[size_t(t)].reserve(size_t(1) << 20);
+            workers.back()->rays = &recorded[size_t(t)];
+        }
         if (r.settings.framebuffers && !r.settings.framebuffers->user.empty())
             workers.back()->framebuffers = std::make_unique<FramebufferPixels>(*r.settings.framebuffers);
     }

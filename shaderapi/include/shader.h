@@ -379,8 +379,8 @@ typedef struct miOptions {
     int reflection_depth;          /* maximum reflection depth */
     int refraction_depth;          /* maximum refraction depth */
     int trace_depth;               /* maximum sum of reflection and refraction depth */
-    int shadow;                    /* shadow mode: 0 off, 1 on, 's' sorted, 'e' segments
-                                      [assumed encoding] */
+    int shadow;                    /* shadow mode: 0 off, 1 on, 'l' sorted, 's' segments
+                                      (mental ray's encoding) */
     miBoolean finalgather;         /* final gathering enabled [assumed: non-zero = on] */
     int finalgather_rays;          /* final-gather rays per point */
     miScalar finalgather_maxradius; /* final-gather maximum radius */

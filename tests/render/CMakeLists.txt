@@ -31,6 +31,7 @@ add_executable(render_picture_tests
   render_output_shader_test.cpp
   render_regression_test.cpp
   render_sampling_test.cpp
+  render_shadow_modes_test.cpp
   render_tracing_test.cpp
   ../test_support.cpp)
 target_link_libraries(render_picture_tests PRIVATE mirage::parser mirage::dep::oiio GTest::gtest_main)

@@ -40,6 +40,16 @@ struct mib_shadow_transparency_params {
     miTag light[1];
 };
 
+/* In shadow segments mode (options->shadow == 's') a shadow shader sees one segment of the
+   shadow ray and continues it itself, toward the light, with mi_trace_shadow_seg; otherwise the
+   renderer walks the occluders and this is a no-op. */
+static miBoolean continue_segments(miColor *result, miState *state)
+{
+    if (state->options && state->options->shadow == 's')
+        return mi_trace_shadow_seg(result, state);
+    return miTRUE;
+}
+
 DLLEXPORT int mib_shadow_transparency_version(void) { return 1; }
 
 /* Is the current light (state->light_instance) selected by mode and the array? */
@@ -79,7 +89,7 @@ DLLEXPORT miBoolean mib_shadow_transparency(miColor *result, miState *state,
     miTag *lights = mi_eval_tag(p->light) + i_light;
 
     if (!shadow_light_selected(state, mode, lights, n_light))
-        return miTRUE;
+        return continue_segments(result, state);
 
     color = *mi_eval_color(&p->color);
     transp = *mi_eval_color(&p->transp);
@@ -91,5 +101,5 @@ DLLEXPORT miBoolean mib_shadow_transparency(miColor *result, miState *state,
         result->r = result->g = result->b = 0.0f;
         return miFALSE;
     }
-    return miTRUE;
+    return continue_segments(result, state);
 }
