@@ -155,6 +155,7 @@ bool run_bench(const Database& db, const FlatScene& flat, ShaderLibraries& libra
     job.camera.camera = runtime.camera();
     std::copy(runtime.camera_to_world(), runtime.camera_to_world() + 16, job.camera.camera_to_world);
     std::copy(runtime.world_to_camera(), runtime.world_to_camera() + 16, job.camera.world_to_camera);
+    job.camera.prepare();
     job.settings.threads = threads;
     job.settings.samples_min = job.settings.samples_max = o.samples;
 

@@ -203,6 +203,7 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
     camera.camera = runtime.camera();
     std::copy(runtime.camera_to_world(), runtime.camera_to_world() + 16, camera.camera_to_world);
     std::copy(runtime.world_to_camera(), runtime.world_to_camera() + 16, camera.world_to_camera);
+    camera.prepare();
 
     RenderSettings settings;
     settings.threads = threads;

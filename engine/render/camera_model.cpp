@@ -37,7 +37,45 @@ bool plane_scale(const miCamera& c, double& sx, double& sy) {
 
 }  // namespace
 
+void CameraModel::prepare() {
+    // The ray is affine in (rx, ry) before normalisation: camera-space (u, v, -focal) (or the
+    // origin (u, v, 0)) with u, v affine in rx, ry, moved by a fixed matrix.
+    prepared_ = false;
+    double sx = 0, sy = 0;
+    const bool ok = plane_scale(camera, sx, sy);
+    const double u0 = ok ? (-camera.x_resolution / 2.0 - double(camera.x_offset)) * sx : 0;
+    const double v0 = ok ? (-camera.y_resolution / 2.0 - double(camera.y_offset)) * sy : 0;
+    const D3 ex = vector({ok ? sx : 0, 0, 0}, camera_to_world), ey = vector({0, ok ? sy : 0, 0}, camera_to_world);
+    D3 base, fixed;
+    if (camera.orthographic) {
+        base = point({u0, v0, 0}, camera_to_world);
+        fixed = vector({0, 0, -1}, camera_to_world);
+    } else {
+        base = vector({u0, v0, -double(camera.focal)}, camera_to_world);
+        fixed = point({0, 0, 0}, camera_to_world);
+    }
+    // A projective camera_to_world (w != 1) is not affine: keep the exact path.
+    if (camera_to_world[3] != 0 || camera_to_world[7] != 0 || camera_to_world[11] != 0 || camera_to_world[15] != 1)
+        return;
+    base_[0] = float(base.x), base_[1] = float(base.y), base_[2] = float(base.z);
+    per_x_[0] = float(ex.x), per_x_[1] = float(ex.y), per_x_[2] = float(ex.z);
+    per_y_[0] = float(ey.x), per_y_[1] = float(ey.y), per_y_[2] = float(ey.z);
+    fixed_[0] = float(fixed.x), fixed_[1] = float(fixed.y), fixed_[2] = float(fixed.z);
+    prepared_ = true;
+}
+
 void CameraModel::primary_ray(float rx, float ry, miVector& org, miVector& dir) const {
+    if (prepared_) {
+        const float v[3] = {base_[0] + rx * per_x_[0] + ry * per_y_[0], base_[1] + rx * per_x_[1] + ry * per_y_[1],
+                            base_[2] + rx * per_x_[2] + ry * per_y_[2]};
+        const float* d = camera.orthographic ? fixed_ : v;
+        const float* o = camera.orthographic ? v : fixed_;
+        const float len2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        const float inv = len2 > 0 ? 1.0f / std::sqrt(len2) : 0.0f;
+        org = {o[0], o[1], o[2]};
+        dir = len2 > 0 ? miVector{d[0] * inv, d[1] * inv, d[2] * inv} : miVector{d[0], d[1], d[2]};
+        return;
+    }
     double sx = 0, sy = 0;
     if (!plane_scale(camera, sx, sy)) sx = sy = 0;  // degenerate: every ray down the axis
     const double u = (double(rx) - camera.x_resolution / 2.0 - double(camera.x_offset)) * sx;

@@ -21,11 +21,20 @@ struct CameraModel {
     miMatrix camera_to_world{};
     miMatrix world_to_camera{};
 
+    // Precomputes primary_ray's world-space frame from `camera` and the matrices; call after
+    // setting them (primary_ray is exact without it, only slower).
+    void prepare();
     // The primary ray through raster position (rx, ry), in world space; dir is unit length.
     void primary_ray(float rx, float ry, miVector& org, miVector& dir) const;
     // The raster position of a world-space point (the inverse: the ray through it meets the point);
     // false at or behind the eye of a perspective camera. Orthographic cameras project any depth.
     bool to_raster(const miVector& world, float& rx, float& ry) const;
+
+private:
+    // After prepare(): the world-space ray at raster (0, 0) and its change per raster unit
+    // (perspective: the direction; orthographic: the origin).
+    bool prepared_ = false;
+    float base_[3] = {0, 0, 0}, per_x_[3] = {0, 0, 0}, per_y_[3] = {0, 0, 0}, fixed_[3] = {0, 0, 0};
 };
 
 }  // namespace mirage

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace mirage;
@@ -192,4 +193,40 @@ TEST(CameraModel, DegenerateCamera) {
     miVector o, d;
     c.primary_ray(0, 0, o, d);
     EXPECT_FLOAT_EQ(d.z, -1);
+}
+
+namespace {
+
+// prepare()'s affine frame gives the exact path's rays (to float rounding) over the image.
+void expect_prepared_matches_exact(CameraModel c) {
+    CameraModel fast = c;
+    fast.prepare();
+    for (float ry = 0; ry <= float(c.camera.y_resolution); ry += 7.3f)
+        for (float rx = 0; rx <= float(c.camera.x_resolution); rx += 5.9f) {
+            miVector o1, d1, o2, d2;
+            c.primary_ray(rx, ry, o1, d1);
+            fast.primary_ray(rx, ry, o2, d2);
+            EXPECT_NEAR(o1.x, o2.x, 2e-5f) << rx << "," << ry;
+            EXPECT_NEAR(o1.y, o2.y, 2e-5f);
+            EXPECT_NEAR(o1.z, o2.z, 2e-5f);
+            EXPECT_NEAR(d1.x, d2.x, 2e-6f) << rx << "," << ry;
+            EXPECT_NEAR(d1.y, d2.y, 2e-6f);
+            EXPECT_NEAR(d1.z, d2.z, 2e-6f);
+        }
+}
+
+}  // namespace
+
+TEST(CameraModel, PreparedRaysMatchTheExactOnes) {
+    CameraModel c = make(96, 72, 1.5f, 2.0f, 1.6f);
+    c.camera.x_offset = 3.5f;
+    c.camera.y_offset = -2;
+    // Turned 30 degrees about y and moved: camera_to_world (row vectors, translation last).
+    const float cs = std::cos(0.5235988f), sn = std::sin(0.5235988f);
+    const float m[16] = {cs, 0, -sn, 0, 0, 1, 0, 0, sn, 0, cs, 0, 1, 2, 3, 1};
+    std::copy(m, m + 16, c.camera_to_world);
+    expect_prepared_matches_exact(c);
+    c.camera.orthographic = miTRUE;
+    expect_prepared_matches_exact(c);
+    expect_prepared_matches_exact(make(0, 0, 1, 1, 1));  // degenerate: down the axis
 }

@@ -218,6 +218,7 @@ void PixelSampler::render_tile(Worker& w, int x0, int y0, int x1, int y1, FrameI
     const int tw = x1 - x0;
     w.sums.assign(size_t(tw) * size_t(y1 - y0), FilterSum{});
     const float rx = f.width * 0.5f, ry = f.height * 0.5f;
+    const bool plain_box = f.kind == FilterKind::box && f.width == 1 && f.height == 1 && !f.clip;
     float wx[17], wy[17];  // the profile toward each tile pixel of a sample's neighbourhood (margin <= 8)
 
     // Row-major over the tile and its margin: each tile pixel receives its neighbours' samples
@@ -254,6 +255,9 @@ void PixelSampler::render_tile(Worker& w, int x0, int y0, int x1, int y1, FrameI
                 if (w.framebuffers) w.framebuffers->end_pixel(w.ctx, px, py, image);
                 w.stats.samples += uint64_t(n);
             }
+            // `box 1 1` (the default) weighs exactly the pixel's own samples equally: the box
+            // average above is the pixel.
+            if (plain_box) continue;
             // The tile pixels this pixel's samples can reach.
             const int qx0 = std::max(x0, px - mx), qx1 = std::min(x1, px + mx + 1);
             const int qy0 = std::max(y0, py - my), qy1 = std::min(y1, py + my + 1);

@@ -79,18 +79,6 @@ struct Worker {
 
 inline Worker& worker_of(const miState* s) { return *static_cast<Worker*>(context_of(s)->renderer_data); }
 
-inline uint32_t mix32(uint32_t h) {
-    h ^= h >> 16;
-    h *= 0x7feb352du;
-    h ^= h >> 15;
-    h *= 0x846ca68bu;
-    h ^= h >> 16;
-    return h;
-}
-
-// A float in [0, 1) from a hash.
-inline float unit_float(uint32_t h) { return float(mix32(h) >> 8) * (1.0f / 16777216.0f); }
-
 // Self-intersection: rays leave a surface a little above it, scaled to the magnitude of the
 // point's coordinates (float precision of the hit point).
 inline float ray_epsilon(const miVector& p) {

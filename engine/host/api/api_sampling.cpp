@@ -35,15 +35,8 @@ using mirage::qmc::sobol;
 
 // ---- hashing -----------------------------------------------------------------------------
 
-// 32-bit avalanche mix (xorshift-multiply rounds).
-uint32_t mix32(uint32_t x) {
-    x ^= x >> 16;
-    x *= 0x21f0aaadU;
-    x ^= x >> 15;
-    x *= 0x735a2d97U;
-    x ^= x >> 15;
-    return x;
-}
+// 32-bit avalanche mix: the one the Sobol scrambling uses (engine/core/sobol.h).
+using mirage::qmc::hash32;
 
 // 64-bit finaliser (xorshift-multiply rounds, as in splitmix64's output function).
 uint64_t mix64(uint64_t x) {
@@ -55,7 +48,7 @@ uint64_t mix64(uint64_t x) {
     return x;
 }
 
-uint32_t combine(uint32_t h, uint32_t value) { return mix32(h ^ (value + 0x9e3779b9U + (h << 6) + (h >> 2))); }
+uint32_t combine(uint32_t h, uint32_t value) { return hash32(h ^ (value + 0x9e3779b9U + (h << 6) + (h >> 2))); }
 
 // floor(v) as a 32-bit pixel coordinate; NaN and values beyond int32 map to fixed codes
 // (a float outside the int range must not reach the conversion, which would be undefined).
@@ -66,7 +59,7 @@ uint32_t pixel_coordinate(float v) {
 
 // The hash of everything that identifies "this sample of this ray tree" in the state.
 uint32_t state_key(const miState* s, uint32_t component) {
-    uint32_t h = mix32(pixel_coordinate(s->raster_x) + 0x6a09e667U);
+    uint32_t h = hash32(pixel_coordinate(s->raster_x) + 0x6a09e667U);
     h = combine(h, pixel_coordinate(s->raster_y));
     h = combine(h, s->qmc_instance);
     h = combine(h, static_cast<uint32_t>(s->reflection_level + s->refraction_level));
