@@ -88,7 +88,7 @@
  * framebuffer classes Access_fb/Edit_fb, the 3.6+ map, BSDF and output interfaces),
  * mi_eval_spectrum and the 3.11 connection predicates (mi_is_connected, mi_is_set, ...), the
  * block allocator, mi_db_create/mi_db_delete, mi_instance_info, mi_matrix_solve, noise gradient
- * variants, miIRRAD_DEFAULT, render-pass functions, mi_trace_light (pre-2.0), miOutstate
+ * variants, miIRRAD_DEFAULT, render-pass functions, miOutstate
  * (version-less output shaders) and the internal miFunction layout (state->shader is opaque).
  *
  * The C++ companion: mi_shader_if.h (C++ only, included by the shader source itself, NOT by
@@ -694,6 +694,12 @@ miBoolean mi_ray_offset(const miState *state, double *offset);
  * dot_nl: dot(normal, dir). Returns miFALSE when sampling is finished. */
 miBoolean mi_sample_light(miColor *result, miVector *dir, miScalar *dot_nl, miState *state,
                           miTag light_inst, int *samples);
+/* mental ray 1.x's light call, for shaders of that era (since ABI 1.1): every sample of light
+ * instance `light` as mi_sample_light's loop takes them, averaged into *result; *dir is the unit
+ * mean direction toward the samples and *dot_nl their mean N.L. Returns miFALSE (black result)
+ * when the light is behind the surface or delivers no light. New shaders use mi_sample_light,
+ * whose loop lets them weigh each sample. */
+miBoolean mi_trace_light(miColor *result, miVector *dir, miScalar *dot_nl, miState *state, miTag light);
 /* Turn a shader's light array into the effective light list: inclusive adds the instance light
  * list (mode 1), exclusive removes the given lights from the global list (mode 2). *lights and
  * *n are updated in place; the list is owned by the host. */

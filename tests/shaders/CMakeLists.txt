@@ -3,7 +3,7 @@
 # (no link library: the mi_* symbols come from the host at load time), then loaded and checked.
 set(mr_shader_dir ${CMAKE_CURRENT_BINARY_DIR}/so)
 set(mr_shader_outputs)
-foreach(name mr_material mr_light mr_texture mr_lens)
+foreach(name mr_material mr_light mr_texture mr_lens mr1_lambert)
   add_custom_command(
     OUTPUT ${mr_shader_dir}/${name}.so
     COMMAND ${CMAKE_COMMAND} -E make_directory ${mr_shader_dir}

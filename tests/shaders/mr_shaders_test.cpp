@@ -17,6 +17,7 @@ link "mr_material.so"
 link "mr_light.so"
 link "mr_texture.so"
 link "mr_lens.so"
+link "mr1_lambert.so"
 declare shader color "mr_phong" (color "ambient", color "diffuse", color "specular", scalar "exponent",
                                  scalar "reflect", integer "mode", array light "lights")
     version 1 apply material end declare
@@ -24,6 +25,7 @@ declare shader color "mr_point" (color "color", scalar "intensity", boolean "sha
 declare shader color "mr_checker" (color "even", color "odd", scalar "repeat") version 1 apply texture end declare
 declare shader color "mr_fisheye" (scalar "fov") version 1 apply lens end declare
 declare shader color "mr_dir_env" () version 1 apply environment end declare
+declare shader color "mr1_lambert" (color "ambient", color "diffuse", array light "lights") version 1 apply material end declare
 
 # A light at world (0, 2, 0) of intensity 4: 1 at distance 2 (inverse square).
 light "pl" "mr_point" ("color" 1 1 1, "intensity" 4, "shadow" on) origin 0 0 0 end light
@@ -39,6 +41,7 @@ material "two" "mr_phong" ("diffuse" 1 1 1, "lights" ["pl_i", "pl2_i"]) end mate
 material "none" "mr_phong" ("ambient" 0.1 0.2 0.3, "diffuse" 1 1 1, "mode" 2, "lights" ["pl_i", "pl2_i"]) end material
 material "textured" "mr_phong" ("diffuse" = "chk", "lights" ["pl_i"]) end material
 material "mirror" "mr_phong" ("reflect" 1) end material
+material "old_style" "mr1_lambert" ("ambient" 0.1 0 0, "diffuse" 0.5 0.5 0.5, "lights" ["pl_i", "pl2_i"]) end material
 
 camera "cam" resolution 100 50 aperture 1 focal 1
     lens "mr_fisheye" ("fov" 180)
@@ -75,6 +78,21 @@ TEST_F(MrShaders, LambertWithOneLight) {
     EXPECT_NEAR(c.g, 0.5, 1e-6);
     EXPECT_NEAR(c.b, 0.5, 1e-6);
     EXPECT_FLOAT_EQ(c.a, 1);
+}
+
+// A mental ray 1.x shader's mi_trace_light: both lights deliver 1 at distance 2; N.L is 1 for
+// the light straight above and cos 60 = 0.5 for the other: ambient + 0.5 * (1 + 0.5).
+TEST_F(MrShaders, OldStyleLambertThroughMiTraceLight) {
+    const miColor c = material("old_style");
+    EXPECT_NEAR(c.r, 0.1 + 0.75, 1e-5);
+    EXPECT_NEAR(c.g, 0.75, 1e-5);
+    EXPECT_NEAR(c.b, 0.75, 1e-5);
+    EXPECT_FLOAT_EQ(c.a, 1);
+    // Below the surface (the normal turned away from both lights) nothing is lit.
+    bench->hit({0, 0, 0}, {0, -1, 0}, {0, -1, 1});
+    const miColor dark = material("old_style");
+    EXPECT_NEAR(dark.r, 0.1, 1e-6);
+    EXPECT_NEAR(dark.g, 0, 1e-6);
 }
 
 TEST_F(MrShaders, PhongHighlight) {

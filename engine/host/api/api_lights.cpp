@@ -176,6 +176,24 @@ miBoolean mi_sample_light(miColor* result, miVector* dir, miScalar* dot_nl, miSt
     return miTRUE;
 }
 
+// mental ray 1.x: the whole light in one call, as the mean of mi_sample_light's samples.
+miBoolean mi_trace_light(miColor* result, miVector* dir, miScalar* dot_nl, miState* state, miTag light) {
+    miColor sum{0, 0, 0, 0}, c;
+    miVector toward{0, 0, 0}, d;
+    miScalar nl_sum = 0, nl;
+    int samples = 0;
+    while (mi_sample_light(&c, &d, &nl, state, light, &samples)) {
+        sum = {sum.r + c.r, sum.g + c.g, sum.b + c.b, sum.a + c.a};
+        toward = add(toward, d);
+        nl_sum += nl;
+    }
+    const float inv = samples ? 1.0f / float(samples) : 0.0f;
+    if (result) *result = miColor{sum.r * inv, sum.g * inv, sum.b * inv, sum.a * inv};
+    if (dir) *dir = unit_vector(toward);
+    if (dot_nl) *dot_nl = nl_sum * inv;
+    return samples && (sum.r > 0 || sum.g > 0 || sum.b > 0) ? miTRUE : miFALSE;
+}
+
 // Light lists hand out an array in the thread's arena, valid while the current eye sample is
 // shaded (a light or shadow shader's own list call cannot overwrite the caller's).
 // [assumed] inclusive: the shader's list, restricted to the instance's light list if it has
