@@ -114,6 +114,7 @@ const std::vector<std::string> kRegressionScenes = {
     "lens_environment",      // mib_lens_clamp lens, camera environment shader graph
     "texture_graph",         // mib_texture_vector -> remap -> checkerboard -> lambert diffuse
     "mi1_phong",             // the mi1 dialect (frame / view, camera space)
+    "features_cornell",      // unified sampling, Mitchell filter, object light, shadow segments, camera fog
 };
 
 INSTANTIATE_TEST_SUITE_P(Scenes, RenderRegression, ::testing::ValuesIn(kRegressionScenes),
