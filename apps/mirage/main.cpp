@@ -73,7 +73,8 @@ int main(int argc, char** argv) {
         "Several render jobs (mi1 frames, mi3 render statements) are rendered in turn, each writing its own "
         "outputs. At -v 4 and up each render ends with a summary: time, rays by kind, geometry and memory "
         "(peak resident, Embree BVH, frame buffers).\n"
-        "Exit codes: 0 success; 1 scene or render errors (a crashing shader included); 2 usage errors; "
+        "Exit codes: 0 success; 1 scene or render errors (a crashing shader included: then nothing is "
+        "written); 2 usage errors; "
         "130 interrupted by SIGINT or SIGTERM (the pixels done are written). An earlier output file is "
         "never truncated: images are written to a temporary file and renamed.");
     bool parse_only = false;

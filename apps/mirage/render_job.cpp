@@ -228,7 +228,13 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
         ProgressReporter progress(renderer, options.quiet ? 0 : options.verbosity);
         rendered = renderer.render(image);
     }
-    if (render_abort_requested())
+    // A stopped render (SIGINT, SIGTERM, mi_abort) writes the pixels done; one a crashing shader
+    // stopped writes nothing, so a good earlier image is never replaced by an unfinished one
+    // that a farm could take for the frame.
+    const bool crashed = renderer.shader_crashed();
+    if (crashed)
+        log_message(LogLevel::error, "the render failed; no output written (earlier files are kept)");
+    else if (render_abort_requested())
         log_message(LogLevel::warning, "the render was stopped; writing the pixels done so far");
 
     const RenderStats& st = renderer.stats();
@@ -251,7 +257,7 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
     };
     // A stopped render still writes what it has (the outputs are replaced atomically). Output
     // shaders run before the shaders' _exit.
-    const bool written = write_outputs(*flat.camera, image, oo, diags);
+    const bool written = !crashed && write_outputs(*flat.camera, image, oo, diags);
     runtime.exit_shaders(main_ctx);
     return rendered && written;
 }

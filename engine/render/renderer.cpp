@@ -57,6 +57,8 @@ double Renderer::progress() const {
 
 TraceHooks Renderer::hooks() { return impl_->tracer.hooks(); }
 
+bool Renderer::shader_crashed() const { return impl_->faulted.load(); }
+
 bool Renderer::render(FrameImage& image) {
     Impl& r = *impl_;
     const auto start = std::chrono::steady_clock::now();
@@ -134,7 +136,7 @@ bool Renderer::render(FrameImage& image) {
         for (auto& v : recorded) r.settings.record_rays->insert(r.settings.record_rays->end(), v.begin(), v.end());
     stats_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (r.faulted) {
-        log_message(LogLevel::error, r.fault_message + "; the render stopped, the image keeps the pixels done");
+        log_message(LogLevel::error, r.fault_message + "; the render stopped");
         return false;
     }
     return !render_abort_requested();

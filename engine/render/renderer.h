@@ -41,8 +41,11 @@ public:
     Renderer& operator=(const Renderer&) = delete;
 
     // Renders into `image` (resized to the camera resolution). False if stopped (render abort,
-    // mi_fatal) or a shader crashed (the message is logged); the pixels done so far are kept.
+    // mi_fatal) or a shader crashed (the message is logged); the pixels done so far are in
+    // `image` (the caller decides whether to write them).
     bool render(FrameImage& image);
+    // True after a render that a crashing shader stopped (not a requested stop).
+    bool shader_crashed() const;
     const RenderStats& stats() const { return stats_; }
     // The fraction of the pixels finished, 0..1; safe to read from another thread while rendering.
     double progress() const;

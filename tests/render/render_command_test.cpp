@@ -278,15 +278,15 @@ TEST(Command, ACrashingShaderIsARenderErrorExit1) {
     const fs::path dir = fresh_dir("crash");
     RunResult r = run_in(dir, {kScenes + "lambert_infinite.mi", "-o", "out.exr", "--resolution", "16", "16"});
     ASSERT_EQ(r.exit_code, 0) << r.output;
+    const std::string earlier = read_text((dir / "out.exr").string());
     r = run_in(dir, {kCli + "crash.mi", "-L", MIRAGE_CLI_SHADER_DIR, "-o", "out.exr"});
     EXPECT_EQ(r.exit_code, 1) << r.output;  // not killed by the signal (that would be -1)
     EXPECT_NE(r.output.find("crash_material"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("the render stopped"), std::string::npos) << r.output;
-    // The pixels done are written as a complete image (never a truncated file), no temporary
-    // file is left behind.
-    OIIO::ImageBuf img((dir / "out.exr").string());
-    ASSERT_TRUE(img.read()) << img.geterror();
-    EXPECT_EQ(img.spec().width, 16);
+    EXPECT_NE(r.output.find("no output written (earlier files are kept)"), std::string::npos) << r.output;
+    // A failed render writes nothing: the earlier image stays byte for byte, no temporary file
+    // is left behind.
+    EXPECT_EQ(read_text((dir / "out.exr").string()), earlier);
     for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename().string(), "out.exr");
 }
 
