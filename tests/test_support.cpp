@@ -48,8 +48,9 @@ ReadResult read_scene(const std::string& path, const std::vector<std::string>& i
     return r;
 }
 
-RunResult run_mirage(const std::vector<std::string>& args) {
-    std::string cmd = "timeout 20 '" MIRAGE_BINARY "'";
+RunResult run_mirage(const std::vector<std::string>& args, const std::string& working_dir) {
+    std::string cmd = working_dir.empty() ? std::string() : "cd '" + working_dir + "' && ";
+    cmd += "timeout 20 '" MIRAGE_BINARY "'";
     for (const auto& a : args) cmd += " '" + a + "'";
     cmd += " 2>&1";
     RunResult r;

@@ -22,8 +22,9 @@ struct RunResult {
     std::string output;  // stderr and stdout together
 };
 
-// Runs the mirage binary with arguments (each quoted), with a 20 s timeout.
-RunResult run_mirage(const std::vector<std::string>& args);
+// Runs the mirage binary with arguments (each quoted), with a 20 s timeout, in `working_dir`
+// when given (outputs with relative names land there, as mental ray's do).
+RunResult run_mirage(const std::vector<std::string>& args, const std::string& working_dir = "");
 
 std::vector<std::string> files_in(const std::string& dir, const std::string& extension);
 // The stems of the .mi files in `dir`, sorted: the cases of a data-driven suite.

@@ -5,10 +5,8 @@
 
 #include <OpenImageIO/imagebuf.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <string>
-#include <sys/wait.h>
 #include <vector>
 
 #include "../test_support.h"
@@ -29,20 +27,7 @@ fs::path fresh_dir(const std::string& name) {
 }
 
 // Runs mirage in `dir` (the scenes' relative output names land there), 20 s at most.
-RunResult run_in(const fs::path& dir, const std::vector<std::string>& args) {
-    std::string cmd = "cd '" + dir.string() + "' && timeout 20 '" MIRAGE_BINARY "'";
-    for (const auto& a : args) cmd += " '" + a + "'";
-    cmd += " 2>&1";
-    RunResult r;
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return r;
-    char buf[4096];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-    const int status = pclose(p);
-    if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status) == 124 ? -1 : WEXITSTATUS(status);
-    return r;
-}
+RunResult run_in(const fs::path& dir, const std::vector<std::string>& args) { return run_mirage(args, dir.string()); }
 
 // The colour at the centre of an image (the squares of the two-job scenes cover it); alpha -1
 // when the image cannot be read.

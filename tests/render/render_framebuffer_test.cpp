@@ -32,10 +32,8 @@ TEST(RenderFramebuffer, MaterialShadersFillUserBuffersAndMotionIsInRasterPixels)
     const fs::path scene = fs::path(MIRAGE_TESTS_DIR) / "render/scenes/framebuffer_motion.mi";
     fs::copy_file(scene, dir / "framebuffer_motion.mi", fs::copy_options::overwrite_existing);
     // Outputs are written relative to the working folder, as mental ray's are.
-    const fs::path cwd = fs::current_path();
-    fs::current_path(dir);
-    const auto r = mirage::test::run_mirage({(dir / "framebuffer_motion.mi").string(), "-L", MIRAGE_FB_SHADER_DIR});
-    fs::current_path(cwd);
+    const auto r = mirage::test::run_mirage({(dir / "framebuffer_motion.mi").string(), "-L", MIRAGE_FB_SHADER_DIR},
+                                            dir.string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
     OIIO::ImageBuf colour = read(dir / "colour.exr"), fb = read(dir / "fb0.exr"), motion = read(dir / "motion.exr");
     ASSERT_TRUE(colour.initialized() && fb.initialized() && motion.initialized()) << r.output;
