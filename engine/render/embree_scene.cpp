@@ -27,6 +27,14 @@ struct Geometry {
     uint32_t normal = kAbsent, deriv = kAbsent, deriv2 = kAbsent, motion = kAbsent;
     uint32_t tex_count = 0;
     uint32_t tex_offset[MAX_TEX] = {}, tex_dim[MAX_TEX] = {};
+    // What Embree reads: the index buffer (three uint32 per triangle at `index_stride`) and the
+    // object-space positions (three floats per vertex at `vertex_stride`, `vertex_count` of them).
+    const uint32_t* index = nullptr;
+    size_t index_stride = 0;
+    const float* vertex = nullptr;
+    size_t vertex_stride = 0;
+    uint32_t vertex_count = 0;
+    bool vertex_padded = false;  // safe to share: readable 4 bytes past the last position
 };
 
 struct ObjectScene {
@@ -39,6 +47,8 @@ struct ObjectScene {
 
 struct InstanceRecord {
     const Placement* placement = nullptr;
+    // Instanced: the object's Embree scene is referenced by an Embree instance. Flattened (an
+    // object with one placement): its triangles sit in the top-level scene in world space.
     const ObjectScene* object = nullptr;
     float l2w[9] = {};     // local_to_world 3x3, row-vector convention (directions)
     float normal_m[9] = {};  // transpose of world_to_local's 3x3 (normals: n' = n * W2L^T)
@@ -65,7 +75,8 @@ V3 mul(V3 a, const float* m) {
 bool normalize(V3& a) {
     const float l = std::sqrt(dot(a, a));
     if (!(l > 0) || !std::isfinite(l)) return false;
-    a = {a.x / l, a.y / l, a.z / l};
+    const float inv = 1 / l;
+    a = {a.x * inv, a.y * inv, a.z * inv};
     return true;
 }
 miVector to_mi(V3 a) { return {a.x, a.y, a.z}; }
@@ -84,13 +95,22 @@ struct EmbreeScene::Impl {
     RTCScene top = nullptr;
     std::vector<std::unique_ptr<ObjectScene>> objects;
     std::unordered_map<const Object*, ObjectScene*> by_object;
-    std::vector<InstanceRecord> instances;  // by instID
+    std::vector<InstanceRecord> instances;  // one per placement
+    // The top-level scene's geometries by geomID: an Embree instance of instances[instance]
+    // (geometry null), or one flattened geometry of it.
+    struct TopEntry {
+        uint32_t instance;
+        const Geometry* geometry;
+    };
+    std::vector<TopEntry> top_entries;
+    EmbreeBuildPolicy policy;
     size_t triangles = 0;
     // Reused while triangulating.
     GroupTriangulator triangulator;
     std::vector<GroupTriangle> group_triangles;
 
-    Impl(RTCDevice d, const Database& b, const FlatScene& s, Diagnostics& g) : device(d), db(b), flat(s), diags(g) {}
+    Impl(RTCDevice d, const Database& b, const FlatScene& s, Diagnostics& g, EmbreeBuildPolicy p)
+        : device(d), db(b), flat(s), diags(g), policy(p) {}
 
     miTag material_tag(const std::string& name) const {
         const Element* e = db.find(name);
@@ -144,34 +164,61 @@ struct EmbreeScene::Impl {
         geo.triangles = static_cast<uint32_t>(geo.materials.size());
     }
 
-    RTCGeometry group_geometry(Geometry& geo, const Group& g) {
-        if (geo.triangles == 0) return nullptr;
+    // The group's Embree buffers: its triangles' vector indices and the vector table.
+    bool group_buffers(Geometry& geo, const Group& g) {
+        if (geo.triangles == 0) return false;
+        geo.index = geo.positions.data();
+        geo.index_stride = 3 * sizeof(uint32_t);
+        geo.vertex = &g.vectors.front().x;
+        geo.vertex_stride = sizeof(Vec3f);
+        geo.vertex_count = *std::max_element(geo.positions.begin(), geo.positions.end()) + 1;
+        // Embree reads each vertex with a 16-byte load: a vector after the last one used pads it,
+        // so the table can be shared as it is.
+        geo.vertex_padded = geo.vertex_count < g.vectors.size();
+        return true;
+    }
+
+    // An Embree triangle geometry of `geo`: in object space (vertices shared where they can be),
+    // or, for a flattened placement, in world space (`to_world`: its local_to_world).
+    RTCGeometry embree_geometry(const Geometry& geo, const Matrix4* to_world) {
         RTCGeometry eg = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-        rtcSetSharedGeometryBuffer(eg, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, geo.positions.data(), 0,
-                                   3 * sizeof(uint32_t), geo.triangles);
-        const uint32_t count = *std::max_element(geo.positions.begin(), geo.positions.end()) + 1;
-        if (count < g.vectors.size()) {
-            // Embree reads each vertex with a 16-byte load: the vector after the last one used
-            // is the padding, so the table is shared as it is.
-            rtcSetSharedGeometryBuffer(eg, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, g.vectors.data(), 0,
-                                       sizeof(Vec3f), count);
-        } else {
-            void* buf = rtcSetNewGeometryBuffer(eg, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, sizeof(Vec3f), count);
-            std::memcpy(buf, g.vectors.data(), size_t(count) * sizeof(Vec3f));
+        rtcSetSharedGeometryBuffer(eg, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, geo.index, 0, geo.index_stride,
+                                   geo.triangles);
+        if (!to_world && geo.vertex_padded) {
+            rtcSetSharedGeometryBuffer(eg, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, geo.vertex, 0, geo.vertex_stride,
+                                       geo.vertex_count);
+            return eg;
+        }
+        auto* out = static_cast<float*>(rtcSetNewGeometryBuffer(eg, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                                3 * sizeof(float), geo.vertex_count));
+        const auto* bytes = reinterpret_cast<const unsigned char*>(geo.vertex);
+        for (uint32_t i = 0; i < geo.vertex_count; ++i) {
+            float p[3];
+            std::memcpy(p, bytes + size_t(i) * geo.vertex_stride, sizeof p);
+            if (to_world) {
+                // Row vector times the 4x4 (translation in m[12..14]), in double like the instance path.
+                const auto& m = to_world->m;
+                for (int c = 0; c < 3; ++c)
+                    out[3 * i + size_t(c)] = static_cast<float>(double(p[0]) * m[size_t(c)] + double(p[1]) * m[size_t(4 + c)] +
+                                                                double(p[2]) * m[size_t(8 + c)] + m[size_t(12 + c)]);
+            } else {
+                std::memcpy(out + 3 * size_t(i), p, sizeof p);
+            }
         }
         return eg;
     }
 
-    RTCGeometry trilist_geometry(Geometry& geo, const TriList& t, const Object& o) {
+    // The trilist's attribute layout and Embree buffers; false if it has no usable triangles.
+    bool trilist_buffers(Geometry& geo, const TriList& t, const Object& o) {
         geo.per_vertex = t.floats_per_vertex;
         geo.per_triangle = o.tagged ? 4 : 3;
-        if (geo.per_vertex < 3) return nullptr;
+        if (geo.per_vertex < 3) return false;
         const uint32_t nv = static_cast<uint32_t>(std::min<size_t>(t.vertex_count, t.vertex_data.size() / geo.per_vertex));
         const uint32_t nt = static_cast<uint32_t>(std::min<size_t>(t.triangle_count, t.triangles.size() / geo.per_triangle));
         const uint32_t skip = geo.per_triangle - 3;
         for (size_t i = 0; i < size_t(nt) * geo.per_triangle; ++i)
-            if (i % geo.per_triangle >= skip && t.triangles[i] >= nv) return nullptr;  // reported by the reader
-        if (nt == 0 || nv == 0) return nullptr;
+            if (i % geo.per_triangle >= skip && t.triangles[i] >= nv) return false;  // reported by the reader
+        if (nt == 0 || nv == 0) return false;
         uint32_t off = 3;
         for (const Setting& s : t.layout) {
             if (s.key == "n") geo.normal = off, off += 3;
@@ -192,39 +239,25 @@ struct EmbreeScene::Impl {
                 }
             }
         }
-        if (off != geo.per_vertex) return nullptr;
+        if (off != geo.per_vertex) return false;
         geo.triangles = nt;
-        RTCGeometry eg = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-        rtcSetSharedGeometryBuffer(eg, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, t.triangles.data(),
-                                   skip * sizeof(uint32_t), geo.per_triangle * sizeof(uint32_t), nt);
-        if (geo.per_vertex >= 4) {  // the next attribute float pads the 16-byte load
-            rtcSetSharedGeometryBuffer(eg, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, t.vertex_data.data(), 0,
-                                       geo.per_vertex * sizeof(float), nv);
-        } else {
-            auto* buf = static_cast<float*>(rtcSetNewGeometryBuffer(eg, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                                    3 * sizeof(float), nv));
-            std::memcpy(buf, t.vertex_data.data(), size_t(nv) * 3 * sizeof(float));
-        }
-        return eg;
+        geo.index = t.triangles.data() + skip;
+        geo.index_stride = geo.per_triangle * sizeof(uint32_t);
+        geo.vertex = t.vertex_data.data();
+        geo.vertex_stride = geo.per_vertex * sizeof(float);
+        geo.vertex_count = nv;
+        geo.vertex_padded = geo.per_vertex >= 4;  // the next attribute float pads the 16-byte load
+        return true;
     }
 
-    void attach(ObjectScene& os, Geometry&& geo, RTCGeometry eg) {
-        rtcCommitGeometry(eg);
-        rtcAttachGeometryByID(os.scene, eg, static_cast<unsigned>(os.geoms.size()));
-        rtcReleaseGeometry(eg);
-        os.triangles += geo.triangles;
-        os.geoms.push_back(std::move(geo));
-    }
-
-    // The object's Embree scene, built on first use; null if it has no triangles.
+    // The object's triangles, built on first use; null if it has none. Its Embree scene is made
+    // only when a placement instances it (instance_scene).
     ObjectScene* object_scene(const Object& o) {
         auto it = by_object.find(&o);
         if (it != by_object.end()) return it->second;
         warn_unsupported(o);
         auto os = std::make_unique<ObjectScene>();
         os->object = &o;
-        os->scene = rtcNewScene(device);
-        rtcSetSceneFlags(os->scene, RTC_SCENE_FLAG_ROBUST);  // no accuracy-reducing shortcuts
         for (const Group& g : o.groups) {
             if (g.polygons.empty()) continue;
             if (!group_valid(g)) {
@@ -234,18 +267,16 @@ struct EmbreeScene::Impl {
             Geometry geo;
             geo.group = &g;
             triangulate_group(geo, g);
-            if (RTCGeometry eg = group_geometry(geo, g)) attach(*os, std::move(geo), eg);
+            if (group_buffers(geo, g)) os->geoms.push_back(std::move(geo));
         }
         for (const TriList& t : o.trilists) {
             Geometry geo;
             geo.trilist = &t;
-            if (RTCGeometry eg = trilist_geometry(geo, t, o)) attach(*os, std::move(geo), eg);
+            if (trilist_buffers(geo, t, o)) os->geoms.push_back(std::move(geo));
         }
         ObjectScene* result = nullptr;
-        if (os->geoms.empty()) {
-            rtcReleaseScene(os->scene);
-        } else {
-            rtcCommitScene(os->scene);
+        if (!os->geoms.empty()) {
+            for (const Geometry& geo : os->geoms) os->triangles += geo.triangles;
             for (const std::string& m : o.material_names) os->material_tags.push_back(material_tag(m));
             triangles += os->triangles;
             result = os.get();
@@ -255,7 +286,22 @@ struct EmbreeScene::Impl {
         return result;
     }
 
-    void add_instance(const Placement& p, const ObjectScene& os) {
+    // The object's own Embree scene (object space), built on first use.
+    RTCScene instance_scene(ObjectScene& os) {
+        if (os.scene) return os.scene;
+        os.scene = rtcNewScene(device);
+        rtcSetSceneFlags(os.scene, RTC_SCENE_FLAG_ROBUST);  // no accuracy-reducing shortcuts
+        for (size_t i = 0; i < os.geoms.size(); ++i) {
+            RTCGeometry eg = embree_geometry(os.geoms[i], nullptr);
+            rtcCommitGeometry(eg);
+            rtcAttachGeometryByID(os.scene, eg, static_cast<unsigned>(i));
+            rtcReleaseGeometry(eg);
+        }
+        rtcCommitScene(os.scene);
+        return os.scene;
+    }
+
+    InstanceRecord record_of(const Placement& p, const ObjectScene& os) {
         InstanceRecord r;
         r.placement = &p;
         r.object = &os;
@@ -276,29 +322,49 @@ struct EmbreeScene::Impl {
                         (f.transparency & 1 ? kMaskTransparency : 0u);
         if (mask) mask |= kMaskProbe;
         r.mask = mask;
+        return r;
+    }
 
+    void attach_top(RTCGeometry eg, unsigned mask, uint32_t instance, const Geometry* geometry) {
+        rtcSetGeometryMask(eg, mask);
+        rtcCommitGeometry(eg);
+        rtcAttachGeometryByID(top, eg, static_cast<unsigned>(top_entries.size()));
+        rtcReleaseGeometry(eg);
+        top_entries.push_back({instance, geometry});
+    }
+
+    // An Embree instance of the object's scene.
+    void add_instance(const Placement& p, ObjectScene& os) {
+        const auto& l = p.local_to_world.m;
         // Embree's 3x4 column-major matrix maps column vectors: its columns are the rows of our
         // row-vector matrix (x, y, z axes, then the translation in m[12..14]).
         float xfm[12];
         for (int row = 0; row < 4; ++row)
             for (int c = 0; c < 3; ++c) xfm[row * 3 + c] = static_cast<float>(l[static_cast<size_t>(row * 4 + c)]);
         RTCGeometry eg = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
-        rtcSetGeometryInstancedScene(eg, os.scene);
+        rtcSetGeometryInstancedScene(eg, instance_scene(os));
         rtcSetGeometryTransform(eg, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
-        rtcSetGeometryMask(eg, mask);
-        rtcCommitGeometry(eg);
-        rtcAttachGeometryByID(top, eg, static_cast<unsigned>(instances.size()));
-        rtcReleaseGeometry(eg);
-        instances.push_back(std::move(r));
+        instances.push_back(record_of(p, os));
+        attach_top(eg, instances.back().mask, uint32_t(instances.size() - 1), nullptr);
+    }
+
+    // The object's triangles in world space in the top-level scene (its only placement).
+    void add_flattened(const Placement& p, const ObjectScene& os) {
+        instances.push_back(record_of(p, os));
+        const auto index = uint32_t(instances.size() - 1);
+        for (const Geometry& geo : os.geoms)
+            attach_top(embree_geometry(geo, &p.local_to_world), instances.back().mask, index, &geo);
     }
 };
 
-EmbreeScene::EmbreeScene(RTCDevice device, const Database& db, const FlatScene& scene, Diagnostics& diags)
-    : impl_(std::make_unique<Impl>(device, db, scene, diags)) {}
+EmbreeScene::EmbreeScene(RTCDevice device, const Database& db, const FlatScene& scene, Diagnostics& diags,
+                         EmbreeBuildPolicy policy)
+    : impl_(std::make_unique<Impl>(device, db, scene, diags, policy)) {}
 
 EmbreeScene::~EmbreeScene() {
     if (impl_->top) rtcReleaseScene(impl_->top);
-    for (auto& os : impl_->objects) rtcReleaseScene(os->scene);
+    for (auto& os : impl_->objects)
+        if (os->scene) rtcReleaseScene(os->scene);
 }
 
 bool EmbreeScene::build() {
@@ -307,9 +373,16 @@ bool EmbreeScene::build() {
     rtcGetDeviceError(m.device);  // clear an earlier, unrelated error
     m.top = rtcNewScene(m.device);
     rtcSetSceneFlags(m.top, RTC_SCENE_FLAG_ROBUST);
+    auto placed = [](const Placement& p) { return p.item && p.item->kind == ElementKind::object && p.instance; };
+    std::unordered_map<const Element*, size_t> placements;
+    for (const Placement& p : m.flat.objects)
+        if (placed(p)) ++placements[p.item];
     for (const Placement& p : m.flat.objects) {
-        if (!p.item || p.item->kind != ElementKind::object || !p.instance) continue;
-        if (ObjectScene* os = m.object_scene(static_cast<const Object&>(*p.item))) m.add_instance(p, *os);
+        if (!placed(p)) continue;
+        ObjectScene* os = m.object_scene(static_cast<const Object&>(*p.item));
+        if (!os) continue;
+        if (m.policy.flatten_single_placements && placements[p.item] == 1) m.add_flattened(p, *os);
+        else m.add_instance(p, *os);
     }
     rtcCommitScene(m.top);
     if (rtcGetDeviceError(m.device) != RTC_ERROR_NONE) {
@@ -323,8 +396,9 @@ RTCScene EmbreeScene::scene() const { return impl_->top; }
 size_t EmbreeScene::triangle_count() const { return impl_->triangles; }
 size_t EmbreeScene::instance_count() const { return impl_->instances.size(); }
 
-char EmbreeScene::face_of(unsigned instID) const {
-    return instID < impl_->instances.size() ? impl_->instances[instID].face : 'a';
+char EmbreeScene::face_of(const RTCRayHit& rh) const {
+    const unsigned id = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID ? rh.hit.instID[0] : rh.hit.geomID;
+    return id < impl_->top_entries.size() ? impl_->instances[impl_->top_entries[id].instance].face : 'a';
 }
 
 bool EmbreeScene::any_face_restriction() const {
@@ -347,9 +421,13 @@ std::vector<miTag> EmbreeScene::materials() const {
 }
 
 void EmbreeScene::fill_state(const RTCRayHit& rh, miState& state, HitStorage& storage, int* num_textures) const {
-    const InstanceRecord& inst = impl_->instances[rh.hit.instID[0]];
+    // An instance hit names the Embree instance (instID) and the object's geometry; a flattened
+    // hit names the top-level geometry.
+    const bool instanced = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID;
+    const Impl::TopEntry& top = impl_->top_entries[instanced ? rh.hit.instID[0] : rh.hit.geomID];
+    const InstanceRecord& inst = impl_->instances[top.instance];
     const ObjectScene& os = *inst.object;
-    const Geometry& geo = os.geoms[rh.hit.geomID];
+    const Geometry& geo = instanced ? os.geoms[rh.hit.geomID] : *top.geometry;
     const uint32_t prim = rh.hit.primID;
     const float u = rh.hit.u, v = rh.hit.v, w = 1 - u - v;
 
@@ -359,7 +437,10 @@ void EmbreeScene::fill_state(const RTCRayHit& rh, miState& state, HitStorage& st
     state.point = {org.x + t * dir.x, org.y + t * dir.y, org.z + t * dir.z};
     const float dir_len = std::sqrt(dot(dir, dir));
     state.dist = double(t) * dir_len;
-    if (dir_len > 0) dir = {dir.x / dir_len, dir.y / dir_len, dir.z / dir_len};
+    if (dir_len > 0) {
+        const float inv = 1 / dir_len;
+        dir = {dir.x * inv, dir.y * inv, dir.z * inv};
+    }
 
     // Attribute access per source: a vector by slot of a group vertex, or floats of a trilist vertex.
     uint32_t vert[3];

@@ -1,7 +1,8 @@
 // The scene's polygon geometry as Embree geometry, and what a hit tells the shading state.
 //
 // One Embree scene per object (its polygon groups triangulated, trilists as they are) and one
-// Embree instance per placement, so memory follows unique geometry. Polygons are triangulated
+// Embree instance per placement, so memory follows unique geometry; an object placed once is
+// put into the top-level scene directly, in world space (EmbreeBuildPolicy). Polygons are triangulated
 // robustly (convex, concave, with holes; degenerate and collinear input yields valid triangles or
 // none, never garbage). Each triangle keeps its polygon's vertex references, so the shading
 // state gets interpolated normals, texture spaces, bump bases and derivatives.
@@ -41,11 +42,20 @@ struct HitStorage {
     miVector derivs[NO_DERIVS];
 };
 
+// How the top-level scene is made.
+struct EmbreeBuildPolicy {
+    // An object with a single placement puts its triangles into the top-level scene in world
+    // space instead of behind an Embree instance: one BVH level less per ray, the same memory
+    // (the object's own scene is then not built). Objects placed more than once are instanced.
+    bool flatten_single_placements = true;
+};
+
 class EmbreeScene {
 public:
     // Materials are looked up by name in `db`. The database and the flat scene must outlive this
     // object unchanged: their vector tables and trilists are shared with Embree, not copied.
-    EmbreeScene(RTCDevice device, const Database& db, const FlatScene& scene, Diagnostics& diags);
+    EmbreeScene(RTCDevice device, const Database& db, const FlatScene& scene, Diagnostics& diags,
+                EmbreeBuildPolicy policy = {});
     ~EmbreeScene();
     EmbreeScene(const EmbreeScene&) = delete;
     EmbreeScene& operator=(const EmbreeScene&) = delete;
@@ -66,9 +76,9 @@ public:
 
     size_t triangle_count() const;   // unique triangles (not instanced copies)
     size_t instance_count() const;
-    // The placement's `face` flag ('f', 'b' or 'a') by Embree instance id (rayhit.hit.instID[0]);
-    // culling is the renderer's, against state.inv_normal.
-    char face_of(unsigned instID) const;
+    // The `face` flag ('f', 'b' or 'a') of the placement a hit belongs to; culling is the
+    // renderer's, against state.inv_normal.
+    char face_of(const RTCRayHit& rayhit) const;
     // True if some placement's `face` flag excludes a side (then every query must see hits).
     bool any_face_restriction() const;
     // Every material a hit can report (placements', per-polygon and by-label), each once.

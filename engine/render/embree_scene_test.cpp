@@ -25,7 +25,7 @@ struct Scene {
     std::unique_ptr<EmbreeScene> es;
     bool ok = false;
 
-    Scene(const std::string& body, const std::string& roots) {
+    Scene(const std::string& body, const std::string& roots, EmbreeBuildPolicy policy = {}) {
         ReaderOptions ro;
         ro.use_env_include_path = false;
         Reader reader(db, files, diags, ro);
@@ -38,7 +38,7 @@ struct Scene {
         if (!reader.read_string("test.mi", text) || db.jobs.empty()) return;
         if (!flatten(db, db.jobs.front(), FlattenPolicy{}, diags, flat)) return;
         device = rtcNewDevice(nullptr);
-        es = std::make_unique<EmbreeScene>(device, db, flat, diags);
+        es = std::make_unique<EmbreeScene>(device, db, flat, diags, policy);
         ok = es->build();
     }
     ~Scene() {
@@ -423,9 +423,9 @@ TEST(EmbreeScene, MasksFollowTheInstanceFlags) {
     EXPECT_FALSE(s.trace(4.25, 0.25, 1, 0, 0, -1, kMaskEye));
     EXPECT_FALSE(s.trace(4.25, 0.25, 1, 0, 0, -1, kMaskProbe));
     ASSERT_TRUE(s.trace(6.25, 0.25, 1, 0, 0, -1, kMaskEye));
-    EXPECT_EQ(s.es->face_of(s.last.hit.instID[0]), 'b');
+    EXPECT_EQ(s.es->face_of(s.last), 'b');
     ASSERT_TRUE(s.trace(0.25, 0.25, 1, 0, 0, -1, kMaskEye));
-    EXPECT_EQ(s.es->face_of(s.last.hit.instID[0]), 'a');
+    EXPECT_EQ(s.es->face_of(s.last), 'a');
     EXPECT_TRUE(s.es->any_face_restriction());  // "back"
 }
 
@@ -578,7 +578,52 @@ TEST(EmbreeScene, WatertightOnSharedEdgesAndVertices) {
     EXPECT_EQ(misses, 0u) << "of " << rays;
 }
 
-TEST(EmbreeScene, WatertightInATransformedInstance) {
+// A single placement is flattened into the top-level scene; the state a hit gives is the one
+// the instanced path gives.
+TEST(EmbreeScene, FlattenedPlacementGivesTheInstancedState) {
+    const std::string body =
+        "material \"m\" end material\n"
+        "object \"quad\" visible on shadow on\n"
+        "  group 0 0 0  2 0 0  2 1 0  0 1 0  0 0 1  1 0 0  0 1 0\n"
+        "  v 0 n 4 t 5 v 1 n 4 t 5 v 2 n 4 t 6 v 3 n 4 t 6 p \"m\" 0 1 2 3 end group\n"
+        "end object\n"
+        "instance \"q\" \"quad\" face front transform 0.5 0 0 0  0 0 1 0  0 -2 0 0  1 -3 4 1 end instance\n";
+    Scene flat(body, "\"q\"");
+    Scene inst(body, "\"q\"", EmbreeBuildPolicy{false});
+    ASSERT_TRUE(flat.ok && inst.ok);
+    EXPECT_EQ(flat.es->instance_count(), 1u);
+    EXPECT_EQ(flat.es->triangle_count(), inst.es->triangle_count());
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> unit(0, 1);
+    int hits = 0;
+    for (int r = 0; r < 200; ++r) {
+        // The quad lies in world y = -4, x in [-2, 2], z in [-2, -1.5]: aim at points around it.
+        const double tx = unit(rng) * 5 - 2.5, tz = unit(rng) * 1.5 - 2.5;
+        const double dx = 0.1, dy = -1, dz = 0.2, ox = tx - 14 * dx, oy = -4 - 14 * dy, oz = tz - 14 * dz;
+        const bool a = flat.trace(ox, oy, oz, dx, dy, dz), b = inst.trace(ox, oy, oz, dx, dy, dz);
+        ASSERT_EQ(a, b) << "ray " << r;
+        if (!a) continue;
+        ++hits;
+        EXPECT_EQ(flat.last.hit.instID[0], RTC_INVALID_GEOMETRY_ID);
+        EXPECT_NE(inst.last.hit.instID[0], RTC_INVALID_GEOMETRY_ID);
+        EXPECT_VEC(flat.state.point, inst.state.point.x, inst.state.point.y, inst.state.point.z, 1e-4);
+        EXPECT_VEC(flat.state.normal, inst.state.normal.x, inst.state.normal.y, inst.state.normal.z, 1e-5);
+        EXPECT_VEC(flat.state.normal_geom, inst.state.normal_geom.x, inst.state.normal_geom.y, inst.state.normal_geom.z, 1e-5);
+        EXPECT_VEC(flat.state.tex_list[0], inst.state.tex_list[0].x, inst.state.tex_list[0].y, inst.state.tex_list[0].z, 1e-4);
+        EXPECT_NEAR(flat.state.dist, inst.state.dist, 1e-4);
+        EXPECT_EQ(flat.state.instance, flat.tag("q"));
+        EXPECT_EQ(flat.state.material, inst.state.material);
+        EXPECT_EQ(flat.state.pri_idx, inst.state.pri_idx);
+        EXPECT_EQ(flat.state.inv_normal, inst.state.inv_normal);
+        EXPECT_EQ(flat.es->face_of(flat.last), 'f');
+        EXPECT_EQ(inst.es->face_of(inst.last), 'f');
+    }
+    EXPECT_GT(hits, 20);
+}
+
+class WatertightPolicies : public ::testing::TestWithParam<bool> {};
+
+TEST_P(WatertightPolicies, WatertightInATransformedInstance) {
     constexpr int n = 32;
     // world = local * R(30 degrees about z) + (100, -50, 7); the instance transform is the inverse.
     const double c = std::cos(std::numbers::pi / 6), sn = std::sin(std::numbers::pi / 6);
@@ -588,7 +633,8 @@ TEST(EmbreeScene, WatertightInATransformedInstance) {
     // inverse: local = (world - T) * R^T; R rows (c, s, 0), (-s, c, 0), (0, 0, 1).
     tr << "transform " << c << ' ' << -sn << " 0 0  " << sn << ' ' << c << " 0 0  0 0 1 0  "
        << -(tx * c + ty * sn) << ' ' << -(-tx * sn + ty * c) << ' ' << -tz << " 1";
-    Scene s(grid_object(n) + "instance \"turned\" \"grid\" " + tr.str() + " end instance\n", "\"turned\"");
+    Scene s(grid_object(n) + "instance \"turned\" \"grid\" " + tr.str() + " end instance\n", "\"turned\"",
+            EmbreeBuildPolicy{GetParam()});
     ASSERT_TRUE(s.ok);
     const Group& g = static_cast<const Object*>(s.db.find("grid"))->groups.front();
     auto world = [&](const Vec3f& p, double& x, double& y, double& z) {
@@ -622,6 +668,10 @@ TEST(EmbreeScene, WatertightInATransformedInstance) {
         }
     EXPECT_EQ(misses, 0u) << "of " << rays;
 }
+
+// The placed-once grid both flattened (world-space triangles) and behind an Embree instance.
+INSTANTIATE_TEST_SUITE_P(EmbreeScene, WatertightPolicies, ::testing::Values(true, false),
+                         [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "Flattened" : "Instanced"; });
 
 }  // namespace
 }  // namespace mirage

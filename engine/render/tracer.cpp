@@ -135,7 +135,7 @@ bool Tracer::intersect(miState* s, unsigned mask, float tnear, float tfar) {
         int ntex = 0;
         const size_t storage_mark = w.next_storage;
         scene_.fill_state(rh, *s, *w.hit_storage(), &ntex);
-        const char face = scene_.face_of(rh.hit.instID[0]);
+        const char face = scene_.face_of(rh);
         const bool back = s->inv_normal != 0;
         if ((face == 'f' && back) || (face == 'b' && !back)) {
             w.next_storage = storage_mark;
