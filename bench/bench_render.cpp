@@ -1,18 +1,19 @@
 // bench_render: how much of a render is Embree. Renders a scene's first render job the way the
 // mirage program does (reader, flatten, ShaderRuntime, EmbreeScene, Renderer), records every
 // Embree query of one render (RenderSettings::record_rays), and replays that stream through bare
-// rtcIntersect1 / rtcOccluded1 on the same Embree scene with the same thread count
-// (ray_replay.h). Prints a table and a machine-readable RESULT line:
+// Embree on the same Embree scene with the same thread count (ray_replay.h). Prints a table and
+// a machine-readable RESULT line:
 //
 //   render wall     best of --runs renders without recording (the mirage render time)
 //   replay wall     best of --runs replays of the recorded stream, interleaved with the renders
-//                   so that the VM's drift hits both alike
-//   Embree share    replay / render (issue target >= 50 %), of the best wall and best CPU times,
-//                   and the median over the runs of each run's own replay / render (robust
-//                   against drift between runs)
-//   rays by kind    queries per kind, bare-Embree Mrays/s of each kind replayed alone, and the
-//                   render's rays of that kind per second of render time; per wall second and
-//                   per CPU second (all threads)
+//                   so that the VM's drift hits both alike, twice: every query alone through
+//                   rtcIntersect1 / rtcOccluded1 ("single", the issue's definition), and as the
+//                   renderer issued them, eye packets through rtcIntersect16 ("as issued")
+//   Embree share    replay / render (issue target >= 50 %, single), of the best wall and best
+//                   CPU times, and the median over the runs of each run's own replay / render
+//                   (robust against drift between runs); the as-issued share is the stricter one
+//   rays by kind    queries per kind, bare-Embree Mrays/s of each kind replayed alone (single
+//                   and as issued), and the render's rays of that kind per second of render time
 //
 // Usage: bench_render [--threads N] [--samples L] [--resolution W H] [--runs N] [-o IMAGE]
 //                     [--no-replay] [-L DIR] SCENE.mi
@@ -181,11 +182,12 @@ bool run_bench(const Database& db, const FlatScene& flat, ShaderLibraries& libra
     const int w = job.camera.camera.x_resolution, h = job.camera.camera.y_resolution, tile = job.settings.tile;
     const size_t tasks = size_t((w + tile - 1) / tile) * size_t((h + tile - 1) / tile);
 
-    Timing best_render{1e30, 1e30}, best_replay{1e30, 1e30};
-    double best_kind[kKinds], best_kind_cpu[kKinds];
-    std::fill(best_kind, best_kind + kKinds, 1e30);
-    std::fill(best_kind_cpu, best_kind_cpu + kKinds, 1e30);
-    std::vector<double> render_walls, pair_wall_shares, pair_cpu_shares;
+    // Two replays per run: every query alone (the issue's definition of the share) and as issued.
+    constexpr bench::ReplayMode kModes[2] = {bench::ReplayMode::single, bench::ReplayMode::as_issued};
+    Timing best_render{1e30, 1e30}, best_replay[2] = {{1e30, 1e30}, {1e30, 1e30}};
+    double best_kind[2][kKinds];
+    std::fill(&best_kind[0][0], &best_kind[0][0] + 2 * kKinds, 1e30);
+    std::vector<double> render_walls, pair_wall_shares[2], pair_cpu_shares[2];
     bench::ReplayResult last_replay;
     for (int run = 0; run < o.runs && ok; ++run) {
         ok = render_once(job, nullptr, image, t, stats) && ok;
@@ -193,16 +195,17 @@ bool run_bench(const Database& db, const FlatScene& flat, ShaderLibraries& libra
         best_render.wall = std::min(best_render.wall, t.wall);
         best_render.cpu = std::min(best_render.cpu, t.cpu);
         if (!o.replay) continue;
-        last_replay = bench::replay_rays(scene.scene(), rays, threads, tasks);
-        pair_wall_shares.push_back(last_replay.wall_seconds / t.wall);
-        pair_cpu_shares.push_back(last_replay.cpu_seconds / t.cpu);
-        best_replay.wall = std::min(best_replay.wall, last_replay.wall_seconds);
-        best_replay.cpu = std::min(best_replay.cpu, last_replay.cpu_seconds);
-        for (int k = 0; k < kKinds; ++k) {
-            if (by_kind[k].empty()) continue;
-            const bench::ReplayResult kr = bench::replay_rays(scene.scene(), by_kind[k], threads, tasks);
-            best_kind[k] = std::min(best_kind[k], kr.wall_seconds);
-            best_kind_cpu[k] = std::min(best_kind_cpu[k], kr.cpu_seconds);
+        for (int m = 0; m < 2; ++m) {
+            last_replay = bench::replay_rays(scene.scene(), rays, threads, tasks, kModes[m]);
+            pair_wall_shares[m].push_back(last_replay.wall_seconds / t.wall);
+            pair_cpu_shares[m].push_back(last_replay.cpu_seconds / t.cpu);
+            best_replay[m].wall = std::min(best_replay[m].wall, last_replay.wall_seconds);
+            best_replay[m].cpu = std::min(best_replay[m].cpu, last_replay.cpu_seconds);
+            for (int k = 0; k < kKinds; ++k) {
+                if (by_kind[k].empty()) continue;
+                const bench::ReplayResult kr = bench::replay_rays(scene.scene(), by_kind[k], threads, tasks, kModes[m]);
+                best_kind[m][k] = std::min(best_kind[m][k], kr.wall_seconds);
+            }
         }
     }
     runtime.exit_shaders(main_ctx);
@@ -223,39 +226,44 @@ bool run_bench(const Database& db, const FlatScene& flat, ShaderLibraries& libra
     if (o.replay) {
         std::printf("recording   render wall %.4f s with recording on (not used for the share)\n",
                     recorded_render.wall);
-        std::printf("replay      wall %.4f s  cpu %.4f s  (%.2f Mrays/s; %llu queries, %llu hit or blocked)\n",
-                    best_replay.wall, best_replay.cpu, double(rays.size()) / best_replay.wall / 1e6,
-                    (unsigned long long)rays.size(), (unsigned long long)last_replay.hits);
-        std::printf("share       Embree share = replay / render = %.1f %% wall, %.1f %% cpu (target >= 50 %%)\n",
-                    100 * best_replay.wall / best_render.wall, 100 * best_replay.cpu / best_render.cpu);
-        std::printf("            median of the runs' own replay / render: %.1f %% wall, %.1f %% cpu\n",
-                    100 * median(pair_wall_shares), 100 * median(pair_cpu_shares));
-        std::printf("\n%-12s %10s %10s %16s %16s %14s %14s\n", "kind", "rays", "queries", "Embree Mrays/s",
-                    "render Mrays/s", "Embree per", "render per");
-        std::printf("%-12s %10s %10s %16s %16s %14s %14s\n", "", "", "", "(wall)", "(wall)", "cpu-s (M)",
-                    "cpu-s (M)");
+        static const char* kModeNames[2] = {"single", "as issued"};
+        for (int m = 0; m < 2; ++m)
+            std::printf("replay      %-9s  wall %.4f s  cpu %.4f s  (%.2f Mrays/s; %llu queries, %llu hit or blocked)\n",
+                        kModeNames[m], best_replay[m].wall, best_replay[m].cpu,
+                        double(rays.size()) / best_replay[m].wall / 1e6, (unsigned long long)rays.size(),
+                        (unsigned long long)last_replay.hits);
+        std::printf("share       Embree share = replay / render (the target, >= 50 %%, is for single):\n");
+        for (int m = 0; m < 2; ++m)
+            std::printf("            %-9s  %.1f %% wall, %.1f %% cpu; median of the runs' own: %.1f %% wall, %.1f %% cpu\n",
+                        kModeNames[m], 100 * best_replay[m].wall / best_render.wall,
+                        100 * best_replay[m].cpu / best_render.cpu, 100 * median(pair_wall_shares[m]),
+                        100 * median(pair_cpu_shares[m]));
+        std::printf("\n%-12s %10s %10s %16s %16s %16s\n", "kind", "rays", "queries", "Embree Mrays/s",
+                    "Embree Mrays/s", "render Mrays/s");
+        std::printf("%-12s %10s %10s %16s %16s %16s\n", "", "", "", "single (wall)", "issued (wall)", "(wall)");
         for (int k = 0; k < kKinds; ++k) {
             const uint64_t n = kind_count(stats, bench::RayKind(k));
             if (!n && by_kind[k].empty()) continue;
             const double q = double(by_kind[k].size());
-            std::printf("%-12s %10llu %10zu %16.2f %16.2f %14.2f %14.2f\n",
+            std::printf("%-12s %10llu %10zu %16.2f %16.2f %16.2f\n",
                         std::string(bench::kind_name(bench::RayKind(k))).c_str(), (unsigned long long)n,
-                        by_kind[k].size(), q ? q / best_kind[k] / 1e6 : 0.0, double(n) / best_render.wall / 1e6,
-                        q ? q / best_kind_cpu[k] / 1e6 : 0.0, double(n) / best_render.cpu / 1e6);
+                        by_kind[k].size(), q ? q / best_kind[0][k] / 1e6 : 0.0, q ? q / best_kind[1][k] / 1e6 : 0.0,
+                        double(n) / best_render.wall / 1e6);
         }
         std::printf("(rays: the renderer's count of traced rays; queries: Embree calls, which also count the\n"
                     " re-queries past culled faces and past shadow-shader occluders. Embree: each kind's queries\n"
-                    " replayed alone; render: the kind's rays over the whole render's time. Per cpu-s: millions\n"
-                    " per second of process CPU time, all threads together)\n");
+                    " replayed alone, one by one (single) or as the renderer issued them (eye packets of 16);\n"
+                    " render: the kind's rays over the whole render's time)\n");
     }
     std::printf("\nRESULT threads=%d width=%d height=%d samples=%llu rays=%llu render_wall=%.6f render_cpu=%.6f",
                 threads, w, h, (unsigned long long)stats.samples, (unsigned long long)stats.rays(), best_render.wall,
                 best_render.cpu);
     if (o.replay)
         std::printf(" replay_wall=%.6f replay_cpu=%.6f queries=%zu share=%.4f share_cpu=%.4f share_median=%.4f"
-                    " share_cpu_median=%.4f",
-                    best_replay.wall, best_replay.cpu, rays.size(), best_replay.wall / best_render.wall,
-                    best_replay.cpu / best_render.cpu, median(pair_wall_shares), median(pair_cpu_shares));
+                    " share_cpu_median=%.4f issued_replay_wall=%.6f issued_share=%.4f issued_share_cpu=%.4f",
+                    best_replay[0].wall, best_replay[0].cpu, rays.size(), best_replay[0].wall / best_render.wall,
+                    best_replay[0].cpu / best_render.cpu, median(pair_wall_shares[0]), median(pair_cpu_shares[0]),
+                    best_replay[1].wall, best_replay[1].wall / best_render.wall, best_replay[1].cpu / best_render.cpu);
     std::printf("\n");
 
     if (!o.output.empty()) {

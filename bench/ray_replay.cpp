@@ -38,12 +38,49 @@ double process_cpu_seconds() {
 }
 
 // One chunk of the stream, as the tracer issues its queries (tracer.cpp: a fresh context,
-// RTCRayHit with invalid ids, flags 0).
-uint64_t replay_chunk(RTCScene scene, const RayRecord* begin, const RayRecord* end) {
+// RTCRayHit with invalid ids, flags 0; eye packets as rtcIntersect16 with the coherent flag).
+// A packet that starts in the chunk is replayed whole (its lanes may run past `end`, up to
+// `stream_end`); lanes of one that started in the previous chunk are skipped.
+uint64_t replay_chunk(RTCScene scene, const RayRecord* begin, const RayRecord* end, const RayRecord* stream_end,
+                      ReplayMode mode) {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     uint64_t hits = 0;
     for (const RayRecord* r = begin; r != end; ++r) {
+        const bool packet = mode == ReplayMode::as_issued && r->packet != 0;
+        if (packet && r->packet == RayRecord::kPacketLane) continue;
+        if (packet) {
+            // An eye packet, as Tracer::intersect_eye_packet makes it (unused lanes repeat lane 0).
+            const int n = int(std::min<ptrdiff_t>(r->packet, stream_end - r));
+            alignas(64) RTCRayHit16 p;
+            alignas(64) int valid[16];
+            for (int i = 0; i < 16; ++i) {
+                const RayRecord& q = r[i < n ? i : 0];
+                valid[i] = i < n ? -1 : 0;
+                p.ray.org_x[i] = q.org[0];
+                p.ray.org_y[i] = q.org[1];
+                p.ray.org_z[i] = q.org[2];
+                p.ray.dir_x[i] = q.dir[0];
+                p.ray.dir_y[i] = q.dir[1];
+                p.ray.dir_z[i] = q.dir[2];
+                p.ray.tnear[i] = q.tnear;
+                p.ray.tfar[i] = q.tfar;
+                p.ray.time[i] = 0;
+                p.ray.mask[i] = q.mask;
+                p.ray.id[i] = 0;
+                p.ray.flags[i] = 0;
+                p.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+                p.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+            }
+            RTCIntersectContext pctx;
+            rtcInitIntersectContext(&pctx);
+            pctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+            rtcIntersect16(valid, scene, &pctx, &p);
+            for (int i = 0; i < n; ++i) hits += p.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID ? 1 : 0;
+            r += n - 1;
+            if (r >= end) break;
+            continue;
+        }
         if (r->occluded) {
             RTCRay ray{};
             ray.org_x = r->org[0];
@@ -79,7 +116,7 @@ uint64_t replay_chunk(RTCScene scene, const RayRecord* begin, const RayRecord* e
 
 }  // namespace
 
-ReplayResult replay_rays(RTCScene scene, std::span<const RayRecord> rays, int threads, size_t tasks) {
+ReplayResult replay_rays(RTCScene scene, std::span<const RayRecord> rays, int threads, size_t tasks, ReplayMode mode) {
     ReplayResult res;
     res.queries = rays.size();
     if (rays.empty()) return res;
@@ -93,7 +130,7 @@ ReplayResult replay_rays(RTCScene scene, std::span<const RayRecord> rays, int th
         tbb::parallel_for(
             tbb::blocked_range<size_t>(0, rays.size(), grain),
             [&](const tbb::blocked_range<size_t>& b) {
-                hits.fetch_add(replay_chunk(scene, rays.data() + b.begin(), rays.data() + b.end()),
+                hits.fetch_add(replay_chunk(scene, rays.data() + b.begin(), rays.data() + b.end(), rays.data() + rays.size(), mode),
                                std::memory_order_relaxed);
             },
             tbb::simple_partitioner());

@@ -1,4 +1,5 @@
-// Replaying a render's recorded Embree queries through bare rtcIntersect1 / rtcOccluded1.
+// Replaying a render's recorded Embree queries through bare Embree: rtcIntersect1 / rtcOccluded1,
+// or as issued (eye packets through rtcIntersect16).
 //
 // The renderer appends every query it makes to RenderSettings::record_rays (RayRecord: origin,
 // direction, tnear, tfar, mask, closest-hit or occlusion). Replaying that stream on the same
@@ -28,9 +29,16 @@ struct ReplayResult {
     uint64_t hits = 0;        // closest-hit queries that hit plus occlusion queries that were blocked
 };
 
+// How the queries are replayed:
+//   single     every query alone through rtcIntersect1 / rtcOccluded1 (the definition
+//              of the Embree share: what bare Embree needs for these rays one at a time);
+//   as_issued  as the renderer made them: its eye packets through rtcIntersect16 (coherent),
+//              the rest alone (what Embree needed in the render itself).
+enum class ReplayMode { single, as_issued };
+
 // Replays `rays` on `scene` in `threads` oneTBB workers. The stream is cut into about
 // `tasks` contiguous chunks run with the simple partitioner, as the renderer runs its tiles, so
 // each worker gets rays in the order one render thread made them.
-ReplayResult replay_rays(RTCScene scene, std::span<const RayRecord> rays, int threads, size_t tasks);
+ReplayResult replay_rays(RTCScene scene, std::span<const RayRecord> rays, int threads, size_t tasks, ReplayMode mode);
 
 }  // namespace mirage::bench

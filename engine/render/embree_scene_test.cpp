@@ -669,6 +669,82 @@ TEST_P(WatertightPolicies, WatertightInATransformedInstance) {
     EXPECT_EQ(misses, 0u) << "of " << rays;
 }
 
+// The renderer traces first-pass eye rays as coherent packets of 16 (Tracer::intersect_eye_packet).
+// Embree answers each lane as it answers the same ray alone (the same distance, triangle and
+// barycentrics) except where the ray meets an edge two triangles share exactly: then either
+// triangle may answer, depending on the traversal order, which depends on the other lanes.
+// That is why the pixel sampler forms its packets from fixed pixel groups, whatever the tiling.
+TEST(EmbreeScene, PacketLanesAnswerAsSingleRays) {
+    constexpr int n = 16;
+    Scene s(grid_object(n) + "instance \"flat\" \"grid\" end instance\n", "\"flat\"");
+    ASSERT_TRUE(s.ok);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> unit(0, 1);
+    RTCIntersectContext single, coherent;
+    rtcInitIntersectContext(&single);
+    rtcInitIntersectContext(&coherent);
+    coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    size_t lanes = 0, hits = 0, ties = 0;
+    for (int packet = 0; packet < 4000; ++packet) {
+        // A camera-like bundle: one origin, directions through a small patch of the grid (on
+        // vertices and edges for one packet in four), some lanes off.
+        const float cx = unit(rng) * n, cy = unit(rng) * n;
+        alignas(64) RTCRayHit16 p;
+        alignas(64) int valid[16];
+        RTCRayHit one[16];
+        for (int i = 0; i < 16; ++i) {
+            float tx = cx + float(i % 4) * 0.37f, ty = cy + float(i / 4) * 0.37f;
+            if (packet % 4 == 0) {
+                tx = std::floor(tx);
+                ty = std::floor(ty) + (i % 2 ? 0.5f : 0.0f);
+            }
+            const float ox = float(n) / 2, oy = float(n) / 2, oz = 20;
+            one[i] = Scene::ray(ox, oy, oz, tx - ox, ty - oy, -oz, kMaskEye);
+            valid[i] = (packet + i) % 7 == 0 ? 0 : -1;
+            p.ray.org_x[i] = one[i].ray.org_x;
+            p.ray.org_y[i] = one[i].ray.org_y;
+            p.ray.org_z[i] = one[i].ray.org_z;
+            p.ray.dir_x[i] = one[i].ray.dir_x;
+            p.ray.dir_y[i] = one[i].ray.dir_y;
+            p.ray.dir_z[i] = one[i].ray.dir_z;
+            p.ray.tnear[i] = 0;
+            p.ray.tfar[i] = one[i].ray.tfar;
+            p.ray.time[i] = 0;
+            p.ray.mask[i] = kMaskEye;
+            p.ray.id[i] = 0;
+            p.ray.flags[i] = 0;
+            p.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+            p.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+        }
+        rtcIntersect16(valid, s.es->scene(), &coherent, &p);
+        for (int i = 0; i < 16; ++i) {
+            if (!valid[i]) {
+                EXPECT_EQ(p.hit.geomID[i], RTC_INVALID_GEOMETRY_ID);  // an unused lane is untouched
+                continue;
+            }
+            rtcIntersect1(s.es->scene(), &single, &one[i]);
+            ++lanes;
+            ASSERT_EQ(p.hit.geomID[i], one[i].hit.geomID) << "packet " << packet << " lane " << i;
+            if (one[i].hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
+            ++hits;
+            EXPECT_EQ(p.ray.tfar[i], one[i].ray.tfar) << "packet " << packet << " lane " << i;
+            if (p.hit.primID[i] == one[i].hit.primID) {
+                EXPECT_EQ(p.hit.u[i], one[i].hit.u) << "packet " << packet << " lane " << i;
+                EXPECT_EQ(p.hit.v[i], one[i].hit.v) << "packet " << packet << " lane " << i;
+                continue;
+            }
+            // A tie: the ray meets an edge two triangles share, and either may answer.
+            ++ties;
+            // (robust mode accepts hits a rounding error outside the triangle: |u| ~ 1e-7)
+            auto on_edge = [](float u, float v) { return std::min({std::fabs(u), std::fabs(v), std::fabs(1 - u - v)}) < 1e-6f; };
+            EXPECT_TRUE(on_edge(p.hit.u[i], p.hit.v[i])) << "packet " << packet << " lane " << i;
+            EXPECT_TRUE(on_edge(one[i].hit.u, one[i].hit.v)) << "packet " << packet << " lane " << i;
+        }
+    }
+    EXPECT_GT(hits, lanes / 2);
+    EXPECT_LT(ties, hits / 20);  // only the rays aimed exactly at edges
+}
+
 // The placed-once grid both flattened (world-space triangles) and behind an Embree instance.
 INSTANTIATE_TEST_SUITE_P(EmbreeScene, WatertightPolicies, ::testing::Values(true, false),
                          [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "Flattened" : "Instanced"; });

@@ -67,6 +67,14 @@ bool unified_of(const Options* o, double& min, double& max, float quality[4]) {
 // The sample position hash of a pixel.
 uint32_t pixel_seed(int x, int y) { return qmc::hash32(uint32_t(x) * 0x9e3779b1u ^ qmc::hash32(uint32_t(y) + 0x85ebca6bu)); }
 
+// Where sample k of pixel (x, y) lies in the pixel.
+void sample_position(int x, int y, int k, float& dx, float& dy) {
+    const uint32_t seed = pixel_seed(x, y);
+    const uint32_t seed_x = qmc::hash32(seed ^ 0x68e31da4u), seed_y = qmc::hash32(seed ^ 0xb5297a4du);
+    dx = qmc::to_unit_float(qmc::owen_scramble(qmc::sobol(0, uint32_t(k)), seed_x));
+    dy = qmc::to_unit_float(qmc::owen_scramble(qmc::sobol(1, uint32_t(k)), seed_y));
+}
+
 }  // namespace
 
 std::string SamplingSettings::description() const {
@@ -110,31 +118,76 @@ SamplingSettings sampling_settings(const Options* options, const miCamera& camer
     return st;
 }
 
-// Samples first .. first+count-1 of pixel (x, y), appended to w.samples.
+
+int PixelSampler::first_pass() const {
+    const SamplingSettings& st = settings_;
+    if (st.unified) return std::min(std::max(st.count_min, 4), st.count_max);
+    const int level = st.level_min == 0 && st.level_max > 0 ? 1 : st.level_min;
+    return 1 << (2 * level);
+}
+
+// The first-pass eye rays of the pixel group holding pixel x of row y, traced in packets of 16
+// into w.primaries. Groups sit at multiples of their size (clipped only by the camera window),
+// so the rays that travel together, and with them Embree's choice on an edge two triangles
+// share exactly, are the same whatever the tiles or the region.
+void PixelSampler::trace_ahead(Worker& w, int x, int y) {
+    const int per = first_pass();
+    const int group = std::max(1, 16 / per);
+    const int x0 = std::max(settings_.window[0], x / group * group);
+    const int x1 = std::min(settings_.window[2], (x / group + 1) * group);
+    w.primaries.resize(size_t(x1 - x0) * size_t(per));
+    size_t i = 0;
+    for (int px = x0; px < x1; ++px)
+        for (int k = 0; k < per; ++k, ++i) {
+            PrimaryRay& r = w.primaries[i];
+            sample_position(px, y, k, r.dx, r.dy);
+            camera_.primary_ray(float(px) + r.dx, float(y) + r.dy, r.org, r.dir);
+        }
+    for (size_t b = 0; b < w.primaries.size(); b += 16)
+        tracer_.intersect_eye_packet(w, w.primaries.data() + b, int(std::min<size_t>(16, w.primaries.size() - b)));
+    w.primary_x0 = x0;
+    w.primary_y = y;
+    w.primary_pixels = x1 - x0;
+    w.primary_per_pixel = per;
+}
+
+// Samples first .. first+count-1 of pixel (x, y), appended to w.samples. The first pass may
+// have been traced ahead (trace_ahead).
 void PixelSampler::take_samples(Worker& w, int x, int y, int first, int count) {
-    const uint32_t seed = pixel_seed(x, y);
-    const uint32_t seed_x = qmc::hash32(seed ^ 0x68e31da4u), seed_y = qmc::hash32(seed ^ 0xb5297a4du);
+    const PrimaryRay* ahead = nullptr;
+    if (first == 0 && y == w.primary_y && x >= w.primary_x0 && x < w.primary_x0 + w.primary_pixels)
+        ahead = w.primaries.data() + size_t(x - w.primary_x0) * size_t(w.primary_per_pixel);
+    const int ahead_count = ahead ? w.primary_per_pixel : 0;
     for (int k = first; k < first + count; ++k) {
         const Arena::Mark mark = w.ctx.arena.mark();
         w.next_storage = 0;
         w.ctx.par_random_counter = 0;
         w.ctx.shader_state.clear();
         EyeSample e{};
-        e.dx = qmc::to_unit_float(qmc::owen_scramble(qmc::sobol(0, uint32_t(k)), seed_x));
-        e.dy = qmc::to_unit_float(qmc::owen_scramble(qmc::sobol(1, uint32_t(k)), seed_y));
         miState s;
         runtime_.prepare_state(s, w.ctx);
         s.type = miRAY_EYE;
+        s.qmc_instance = uint32_t(k);
+        const PrimaryRay* pre = k < ahead_count ? ahead + k : nullptr;
+        if (pre) {
+            e.dx = pre->dx;
+            e.dy = pre->dy;
+            s.org = pre->org;
+            s.dir = pre->dir;
+        } else {
+            sample_position(x, y, k, e.dx, e.dy);
+        }
         s.raster_x = float(x) + e.dx;
         s.raster_y = float(y) + e.dy;
-        s.qmc_instance = uint32_t(k);
-        camera_.primary_ray(s.raster_x, s.raster_y, s.org, s.dir);
+        if (!pre) camera_.primary_ray(s.raster_x, s.raster_y, s.org, s.dir);
         miColor c{0, 0, 0, 0};
         // The state holding the first hit: the sample's own, or the eye ray a lens shader shot.
         const miState* first_hit = &s;
         if (const miFunction* lens = runtime_.lens()) {
             runtime_.call(lens, &c, &s, miSHADER_LENS);
             first_hit = s.child;
+        } else if (pre) {
+            tracer_.trace_primary_hit(&c, &s, pre->hit);
         } else {
             tracer_.trace_primary(&c, &s);
         }
@@ -167,7 +220,7 @@ int PixelSampler::sample_pixel(Worker& w, int x, int y) {
     if (!st.unified) {
         int level = st.level_min;
         if (level == 0 && st.level_max > 0) level = 1;
-        take_samples(w, x, y, 0, 1 << (2 * level));
+        take_samples(w, x, y, 0, first_pass());
         while (level < st.level_max) {
             miColor lo = w.samples[0].color, hi = lo;
             for (const EyeSample& e : w.samples) {
@@ -183,7 +236,7 @@ int PixelSampler::sample_pixel(Worker& w, int x, int y) {
         }
         return int(w.samples.size());
     }
-    int n = std::min(std::max(st.count_min, 4), st.count_max);
+    int n = first_pass();
     take_samples(w, x, y, 0, n);
     while (n < st.count_max) {
         // The standard error of the mean, per channel, of the clamped sample values.
@@ -219,6 +272,9 @@ void PixelSampler::render_tile(Worker& w, int x0, int y0, int x1, int y1, FrameI
     w.sums.assign(size_t(tw) * size_t(y1 - y0), FilterSum{});
     const float rx = f.width * 0.5f, ry = f.height * 0.5f;
     const bool plain_box = f.kind == FilterKind::box && f.width == 1 && f.height == 1 && !f.clip;
+    // A lens shader shoots the eye rays itself (mi_trace_eye): nothing to trace ahead.
+    const bool ahead = !runtime_.lens();
+    w.primary_y = -1;
     float wx[17], wy[17];  // the profile toward each tile pixel of a sample's neighbourhood (margin <= 8)
 
     // Row-major over the tile and its margin: each tile pixel receives its neighbours' samples
@@ -226,6 +282,8 @@ void PixelSampler::render_tile(Worker& w, int x0, int y0, int x1, int y1, FrameI
     for (int py = ey0; py < ey1; ++py)
         for (int px = ex0; px < ex1; ++px) {
             if (render_abort_requested()) return;
+            if (ahead && !(py == w.primary_y && px >= w.primary_x0 && px < w.primary_x0 + w.primary_pixels))
+                trace_ahead(w, px, py);
             const int n = sample_pixel(w, px, py);
             const bool own = px >= x0 && px < x1 && py >= y0 && py < y1;
             if (own) {

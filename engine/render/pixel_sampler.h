@@ -17,6 +17,11 @@
 //   "samples quality" (default 1) is one number or a colour (per channel) [mental ray does not
 //   publish its error measure; this one is mirage's].
 //
+// Tracing: the first-pass eye rays of a group of neighbouring pixels of a row (16 rays: 4 pixels
+// of 4 samples, 16 pixels of 1, one pixel of 16, ...) are traced together as one coherent Embree
+// packet before their samples are shaded one by one; refinement samples and lens-shader
+// cameras trace singly. Groups are fixed by pixel position, never by the tiling.
+//
 // Filtering (pixel_filter.h): each pixel is the weighted mean of the samples of the pixels
 // around it within the filter's support. A tile renders the samples of a margin of pixels
 // around itself (clamped to the camera window) and splats each sample into the tile's pixels in
@@ -65,6 +70,8 @@ public:
     const SamplingSettings& settings() const { return settings_; }
 
 private:
+    int first_pass() const;  // the samples every pixel takes before refinement is decided
+    void trace_ahead(Worker& w, int x, int y);
     void take_samples(Worker& w, int x, int y, int first, int count);
     int sample_pixel(Worker& w, int x, int y);  // fills w.samples; returns the count
 

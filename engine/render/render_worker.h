@@ -39,7 +39,18 @@ struct RayRecord {
     float org[3], dir[3];
     float tnear, tfar;
     unsigned mask;
-    uint8_t occluded;  // 1: rtcOccluded1, 0: rtcIntersect1
+    uint8_t occluded;    // 1: rtcOccluded1, 0: rtcIntersect1 (or a lane of rtcIntersect16)
+    uint8_t packet = 0;  // 0: a single query; n > 0: the first of n lanes of one rtcIntersect16;
+                         // kPacketLane: a later lane of it
+    static constexpr uint8_t kPacketLane = 255;
+};
+
+// An eye sample whose primary ray was traced ahead, in a packet with its neighbours
+// (Tracer::intersect_eye_packet): its position in the pixel, its ray and Embree's answer.
+struct PrimaryRay {
+    float dx, dy;
+    miVector org, dir;
+    RTCRayHit hit;
 };
 
 // One eye sample of a pixel: its position in the pixel, its colour and what its first hit was.
@@ -70,6 +81,10 @@ struct Worker {
     std::vector<EyeSample> samples;  // the pixel being sampled (reused: no allocation when warm)
     std::vector<FilterSum> sums;     // the tile being filtered
     std::unique_ptr<FramebufferPixels> framebuffers;  // user frame buffers (mi_fb_put), if the job has any
+    // The first samples of a run of pixels of row primary_y from primary_x0, primary_per_pixel
+    // per pixel, traced ahead in packets (pixel_sampler.cpp).
+    std::vector<PrimaryRay> primaries;
+    int primary_x0 = 0, primary_y = -1, primary_pixels = 0, primary_per_pixel = 0;
 
     HitStorage* hit_storage() {
         if (next_storage == storage.size()) storage.push_back(std::make_unique<HitStorage>());

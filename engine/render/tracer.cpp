@@ -104,9 +104,37 @@ const miFunction* Tracer::shadow_shader(miTag material) const {
     return m ? m->slot(MaterialSlot::shadow) : nullptr;
 }
 
-// Intersects s->org/s->dir (from tnear) and, on a hit, fills the state's hit fields. Faces an
-// instance's `face` flag excludes (front only: back-facing hits; back only: front-facing)
-// are passed through: the ray continues beyond them.
+// Embree's answer for s: a miss, a hit (the state's hit fields filled), or a face the instance's
+// `face` flag excludes (front only: back-facing hits; back only: front-facing), which the ray
+// passes through.
+Tracer::Hit Tracer::accept(miState* s, const RTCRayHit& rh) {
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+        s->pri = nullptr;
+        s->dist = 0;
+        return Hit::miss;
+    }
+    Worker& w = worker_of(s);
+    int ntex = 0;
+    const size_t storage_mark = w.next_storage;
+    scene_.fill_state(rh, *s, *w.hit_storage(), &ntex);
+    if (face_restricted_) {
+        const char face = scene_.face_of(rh);
+        const bool back = s->inv_normal != 0;
+        if ((face == 'f' && back) || (face == 'b' && !back)) {
+            w.next_storage = storage_mark;
+            s->inv_normal = 0;
+            return Hit::culled;
+        }
+    }
+    if (StateData* d = state_data(s)) {
+        d->num_textures = ntex;
+        d->num_bumps = ntex;
+    }
+    return Hit::hit;
+}
+
+// Intersects s->org/s->dir (from tnear) and, on a hit, fills the state's hit fields; culled
+// faces are passed through: the ray continues beyond them.
 bool Tracer::intersect(miState* s, unsigned mask, float tnear, float tfar) {
     RTCIntersectContext ictx;
     rtcInitIntersectContext(&ictx);
@@ -126,50 +154,103 @@ bool Tracer::intersect(miState* s, unsigned mask, float tnear, float tfar) {
         rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
         if (Worker& rw = worker_of(s); rw.rays) record(rw, s, mask, tnear, tfar, false);
         rtcIntersect1(scene_.scene(), &ictx, &rh);
-        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
-            s->pri = nullptr;
-            s->dist = 0;
-            return false;
+        switch (accept(s, rh)) {
+            case Hit::miss: return false;
+            case Hit::hit: return true;
+            case Hit::culled: tnear = rh.ray.tfar + ray_epsilon(s->point); break;
         }
-        Worker& w = worker_of(s);
-        int ntex = 0;
-        const size_t storage_mark = w.next_storage;
-        scene_.fill_state(rh, *s, *w.hit_storage(), &ntex);
-        const char face = scene_.face_of(rh);
-        const bool back = s->inv_normal != 0;
-        if ((face == 'f' && back) || (face == 'b' && !back)) {
-            w.next_storage = storage_mark;
-            tnear = rh.ray.tfar + ray_epsilon(s->point);
-            s->inv_normal = 0;
-            continue;
-        }
-        if (StateData* d = state_data(s)) {
-            d->num_textures = ntex;
-            d->num_bumps = ntex;
-        }
-        return true;
     }
     s->pri = nullptr;
     s->dist = 0;
     return false;
 }
 
-// Anything between tnear and tfar along s->org/s->dir that shadow rays see? One rtcOccluded1.
-bool Tracer::occluded(miState* s, float tnear, float tfar) {
+void Tracer::intersect_eye_packet(Worker& w, PrimaryRay* rays, int n) {
+    alignas(64) RTCRayHit16 p;
+    alignas(64) int valid[16];
+    for (int i = 0; i < 16; ++i) {
+        valid[i] = i < n ? -1 : 0;
+        const PrimaryRay& r = rays[i < n ? i : 0];  // unused lanes repeat a valid ray
+        float tnear = 0, tfar = 0;
+        eye_clip_range(camera_, r.org, r.dir, tnear, tfar);
+        p.ray.org_x[i] = r.org.x;
+        p.ray.org_y[i] = r.org.y;
+        p.ray.org_z[i] = r.org.z;
+        p.ray.dir_x[i] = r.dir.x;
+        p.ray.dir_y[i] = r.dir.y;
+        p.ray.dir_z[i] = r.dir.z;
+        p.ray.tnear[i] = tnear;
+        p.ray.tfar[i] = tfar;
+        p.ray.time[i] = 0;
+        p.ray.mask[i] = kMaskEye;
+        p.ray.id[i] = 0;
+        p.ray.flags[i] = 0;
+        p.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+        p.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    if (w.rays)
+        for (int i = 0; i < n; ++i)
+            w.rays->push_back(RayRecord{{p.ray.org_x[i], p.ray.org_y[i], p.ray.org_z[i]},
+                                        {p.ray.dir_x[i], p.ray.dir_y[i], p.ray.dir_z[i]},
+                                        p.ray.tnear[i], p.ray.tfar[i], kMaskEye, 0, i == 0 ? uint8_t(n) : RayRecord::kPacketLane});
+    RTCIntersectContext ictx;
+    rtcInitIntersectContext(&ictx);
+    ictx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    rtcIntersect16(valid, scene_.scene(), &ictx, &p);
+    for (int i = 0; i < n; ++i) {
+        RTCRayHit& h = rays[i].hit;
+        h.ray.org_x = p.ray.org_x[i];
+        h.ray.org_y = p.ray.org_y[i];
+        h.ray.org_z = p.ray.org_z[i];
+        h.ray.dir_x = p.ray.dir_x[i];
+        h.ray.dir_y = p.ray.dir_y[i];
+        h.ray.dir_z = p.ray.dir_z[i];
+        h.ray.tnear = p.ray.tnear[i];
+        h.ray.tfar = p.ray.tfar[i];
+        h.ray.time = 0;
+        h.ray.mask = kMaskEye;
+        h.ray.id = 0;
+        h.ray.flags = 0;
+        h.hit.Ng_x = p.hit.Ng_x[i];
+        h.hit.Ng_y = p.hit.Ng_y[i];
+        h.hit.Ng_z = p.hit.Ng_z[i];
+        h.hit.u = p.hit.u[i];
+        h.hit.v = p.hit.v[i];
+        h.hit.primID = p.hit.primID[i];
+        h.hit.geomID = p.hit.geomID[i];
+        h.hit.instID[0] = p.hit.instID[0][i];
+    }
+}
+
+miBoolean Tracer::trace_primary_hit(miColor* result, miState* s, const RTCRayHit& rh) {
+    ++worker_of(s).stats.eye_rays;
+    switch (accept(s, rh)) {
+        case Hit::miss: return shade(result, s, false);
+        case Hit::hit: return shade(result, s, true);
+        case Hit::culled: break;
+    }
+    // A culled face: the ray goes on beyond it as a single ray.
+    float tnear = 0, tfar = 0;
+    eye_clip_range(camera_, s->org, s->dir, tnear, tfar);
+    return shade(result, s, intersect(s, kMaskEye, rh.ray.tfar + ray_epsilon(s->point), tfar));
+}
+
+// Anything between tnear and tfar along org/dir that shadow rays see? One rtcOccluded1.
+bool Tracer::occluded(Worker& w, const miVector& org, const miVector& dir, float tnear, float tfar) {
     RTCIntersectContext ictx;
     rtcInitIntersectContext(&ictx);
     RTCRay ray{};
-    ray.org_x = s->org.x;
-    ray.org_y = s->org.y;
-    ray.org_z = s->org.z;
-    ray.dir_x = s->dir.x;
-    ray.dir_y = s->dir.y;
-    ray.dir_z = s->dir.z;
+    ray.org_x = org.x;
+    ray.org_y = org.y;
+    ray.org_z = org.z;
+    ray.dir_x = dir.x;
+    ray.dir_y = dir.y;
+    ray.dir_z = dir.z;
     ray.tnear = tnear;
     ray.tfar = tfar;
     ray.mask = kMaskShadow;
     ray.flags = 0;
-    if (Worker& w = worker_of(s); w.rays) record(w, s, kMaskShadow, tnear, tfar, true);
+    if (w.rays) w.rays->push_back(RayRecord{{org.x, org.y, org.z}, {dir.x, dir.y, dir.z}, tnear, tfar, kMaskShadow, 1});
     rtcOccluded1(scene_.scene(), &ictx, &ray);
     return ray.tfar < 0;  // Embree sets tfar to -inf on a hit
 }
@@ -411,26 +492,35 @@ miBoolean Tracer::hook_shadow(void* p, miColor* result, miState* ls) {
     if (r.settings_.shadow == ShadowMode::off) return miTRUE;
     miState* shaded = ls->parent;
     if (!shaded) return miTRUE;
-    ++worker_of(ls).stats.shadow_rays;
-    miState* c = child_state(ls, miRAY_SHADOW);
-    if (!c) return miTRUE;
+    Worker& w = worker_of(ls);
+    ++w.stats.shadow_rays;
     const miVector from = shaded->point;
+    const miVector to_light{-ls->dir.x, -ls->dir.y, -ls->dir.z};
     const float eps = ray_epsilon(from);
     const float tfar = finite_light(ls) ? float(ls->dist) - eps : kInfinity;
-    c->org = from;
-    c->dir = miVector{-ls->dir.x, -ls->dir.y, -ls->dir.z};
-    c->volume = shaded->volume;
     if (!r.shadow_shaders_ && !r.face_restricted_) {
-        if (tfar > eps && r.occluded(c, eps, tfar)) {
+        // Nothing but blockers: one occlusion query, and no shadow state unless a segment's
+        // volume needs one.
+        if (tfar > eps && r.occluded(w, from, to_light, eps, tfar)) {
             *result = miColor{0, 0, 0, 0};
             return miFALSE;
         }
-        if (r.settings_.shadow == ShadowMode::segments) {
+        if (r.settings_.shadow == ShadowMode::segments && r.settings_.volumes && shaded->volume) {
+            miState* c = child_state(ls, miRAY_SHADOW);
+            if (!c) return miTRUE;
+            c->org = from;
+            c->dir = to_light;
+            c->volume = shaded->volume;
             c->dist = finite_light(ls) ? ls->dist : 0.0;
             r.apply_volume(result, c);
         }
         return miTRUE;
     }
+    miState* c = child_state(ls, miRAY_SHADOW);
+    if (!c) return miTRUE;
+    c->org = from;
+    c->dir = to_light;
+    c->volume = shaded->volume;
     switch (r.settings_.shadow) {
         case ShadowMode::sort: return r.shadow_sorted(result, c, ls, eps, tfar);
         case ShadowMode::segments: return r.shadow_segment(result, c);

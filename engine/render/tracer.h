@@ -81,6 +81,15 @@ public:
     // the near clip and shaded (or given the environment). Counts an eye ray.
     miBoolean trace_primary(miColor* result, miState* s);
 
+    // Eye rays traced ahead: rays[0..n) (1 <= n <= 16; org and dir set) are intersected as one
+    // coherent Embree packet over each ray's clip range, and each rays[i].hit holds the answer.
+    // Embree traces coherent packets several times faster than single rays; shading still
+    // happens sample by sample (trace_primary_hit).
+    void intersect_eye_packet(Worker& w, PrimaryRay* rays, int n);
+
+    // trace_primary for a ray whose first Embree answer is known (intersect_eye_packet).
+    miBoolean trace_primary_hit(miColor* result, miState* s, const RTCRayHit& hit);
+
     // Intersects s->org/s->dir over [tnear, tfar) with the objects `mask` selects and, on a hit,
     // fills the state's hit fields; false (pri = null) on a miss.
     bool intersect(miState* s, unsigned mask, float tnear, float tfar = std::numeric_limits<float>::infinity());
@@ -93,10 +102,13 @@ public:
     miBoolean environment(miColor* result, miState* s);
 
 private:
+    enum class Hit : uint8_t { miss, hit, culled };
+    // Takes Embree's answer `rh` for s: fills the state on a hit, or tells that the face was culled.
+    Hit accept(miState* s, const RTCRayHit& rh);
     miBoolean secondary(miColor* result, miState* parent, miRay_type type, const miVector& dir, unsigned mask);
     void apply_volume(miColor* result, miState* s) const;
     void set_refraction_volume(miState* s) const;
-    bool occluded(miState* s, float tnear, float tfar);
+    bool occluded(Worker& w, const miVector& org, const miVector& dir, float tnear, float tfar);
     miBoolean shadow_unsorted(miColor* result, miState* c, const miState* ls, float tnear, float tfar);
     miBoolean shadow_sorted(miColor* result, miState* c, miState* ls, float tnear, float tfar);
     miBoolean shadow_segment(miColor* result, miState* seg);
