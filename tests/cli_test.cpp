@@ -22,6 +22,27 @@ TEST(Cli, DumpPrintsTheDatabaseAndThePlacements) {
     EXPECT_NE(r.output.find("camera_to_world 1 0 0 0  0 1 0 0  0 0 1 0  0 0 3.9 1"), std::string::npos) << r.output;
 }
 
+// An object's own `transform` (translate 0 0 -5 in this mi1 file) by --object-transform.
+TEST(Cli, ObjectTransformModes) {
+    const std::string scene = std::string(MIRAGE_TESTS_DIR) + "/golden/mi1_textures_materials.mi";
+    const struct {
+        const char* mode;
+        const char* placement;
+    } cases[] = {{nullptr, "local_to_world 1 0 0 0  0 1 0 0  0 0 1 0  0 0 5 1"},
+                 {"world-to-object", "local_to_world 1 0 0 0  0 1 0 0  0 0 1 0  0 0 5 1"},
+                 {"object-to-world", "local_to_world 1 0 0 0  0 1 0 0  0 0 1 0  0 0 -5 1"},
+                 {"ignore", "local_to_world 1 0 0 0  0 1 0 0  0 0 1 0  0 0 0 1"}};
+    for (const auto& c : cases) {
+        std::vector<std::string> args{"--dump"};
+        if (c.mode) args.insert(args.end(), {"--object-transform", c.mode});
+        args.push_back(scene);
+        const RunResult r = run_mirage(args);
+        ASSERT_EQ(r.exit_code, 0) << r.output;
+        EXPECT_NE(r.output.find(c.placement), std::string::npos) << (c.mode ? c.mode : "default") << "\n" << r.output;
+    }
+    EXPECT_EQ(run_mirage({"--dump", "--object-transform", "sideways", scene}).exit_code, 2);
+}
+
 TEST(Cli, UsageErrorsExit2) {
     EXPECT_EQ(run_mirage({}).exit_code, 2);
     EXPECT_EQ(run_mirage({"--parse-only"}).exit_code, 2);

@@ -90,6 +90,7 @@ int main(int argc, char** argv) {
     int verbosity = 4;
     bool allow_undeclared = false;
     bool unset_flags_on = false;
+    std::string object_transform = "world-to-object";
     uint32_t max_errors = 20;
     std::vector<std::string> include_dirs;
     std::vector<std::string> files;
@@ -146,6 +147,12 @@ int main(int argc, char** argv) {
                  "Report shaders without a declaration as warnings instead of errors");
     app.add_flag("--unset-flags-on", unset_flags_on,
                  "Treat object flags (visible, shadow, trace, ...) that nothing sets as on (default: off)");
+    app.add_option("--object-transform", object_transform,
+                   "How an object's own `transform` (mi1, camera-space scenes) is read: world-to-object "
+                   "(like an instance transform), object-to-world, or ignore")
+        ->type_name("MODE")
+        ->check(CLI::IsMember({"world-to-object", "object-to-world", "ignore"}))
+        ->capture_default_str();
     app.add_option("files", files, "Scene files (.mi)")->type_name("FILE");
     try {
         app.parse(argc, argv);
@@ -195,6 +202,9 @@ int main(int argc, char** argv) {
     options.undeclared_shader_is_error = !(allow_undeclared || fallback_shaders);
     mirage::FlattenPolicy policy;
     policy.unset_flags_on = unset_flags_on;
+    policy.object_transform = object_transform == "ignore"            ? mirage::ObjectTransform::ignore
+                              : object_transform == "object-to-world" ? mirage::ObjectTransform::object_to_world
+                                                                      : mirage::ObjectTransform::world_to_object;
     std::string placements;
     std::string current_file;
     mirage::ShaderLibraries libraries;  // one set per run: a library is opened once

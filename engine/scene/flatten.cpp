@@ -1,6 +1,7 @@
 #include "flatten.h"
 
 #include <algorithm>
+#include <unordered_set>
 
 namespace mirage {
 
@@ -30,6 +31,7 @@ struct Walker {
     bool ok = true;
     bool camera_found = false;
     uint64_t placements = 0;
+    std::unordered_set<const Object*> warned_singular;
 
     static void inherit_flag(uint8_t& cur, uint8_t v) {
         if (v) cur = v;
@@ -144,6 +146,20 @@ struct Walker {
         return own ? *own : policy.unset_flags_on;
     }
 
+    // The object's `transform` as a world -> object factor, by the policy; false if there is none
+    // to apply (absent, ignored, or singular: warned once per object).
+    bool object_matrix(const Object& o, Matrix4& factor) {
+        if (!o.transform || policy.object_transform == ObjectTransform::ignore) return false;
+        Matrix4 inverse;
+        if (!invert(*o.transform, inverse)) {
+            if (warned_singular.insert(&o).second)
+                diags.warning(o.loc, "singular-matrix", "object \"" + o.name + "\" has a singular transform; not applied");
+            return false;
+        }
+        factor = policy.object_transform == ObjectTransform::world_to_object ? *o.transform : inverse;
+        return true;
+    }
+
     void place(const Instance& in, const Element& item, const Matrix4& w2l, const Inherited& inh) {
         if (++placements > policy.max_placements) {
             if (placements == policy.max_placements + 1)
@@ -156,13 +172,23 @@ struct Walker {
         p.instance = &in;
         p.item = &item;
         p.world_to_local = w2l;
-        if (!invert(w2l, p.local_to_world)) {  // each factor is regular; only rounding can do this
+        Matrix4 motion_w2l = inh.motion_w2l;
+        if (item.kind == ElementKind::object) {
+            // The object's own matrix, if any, is the innermost factor (world -> object by default).
+            const auto& o = static_cast<const Object&>(item);
+            Matrix4 own;
+            if (object_matrix(o, own)) {
+                p.world_to_local = multiply(w2l, own);
+                motion_w2l = multiply(inh.motion_w2l, own);
+            }
+        }
+        if (!invert(p.world_to_local, p.local_to_world)) {  // each factor is regular; only rounding can do this
             diags.warning(in.loc, "singular-matrix", "the placement of instance \"" + in.name +
                                                          "\" is singular; using the identity");
             p.world_to_local = Matrix4::identity();
             p.local_to_world = Matrix4::identity();
         }
-        if (inh.has_motion && !inh.motion_off) p.motion_world_to_local = inh.motion_w2l;
+        if (inh.has_motion && !inh.motion_off) p.motion_world_to_local = motion_w2l;
         p.materials = inh.materials;
         p.material_array = inh.material_array;
         p.lights = inh.lights;
@@ -219,7 +245,7 @@ bool flatten(const Database& db, const RenderJob& job, const FlattenPolicy& poli
         diags.error(job.loc, "undefined-element", "render options \"" + job.options + "\" are not defined");
         return false;
     }
-    Walker w{db, job, policy, diags, out, {}, {}, true, false, 0};
+    Walker w{db, job, policy, diags, out, {}, {}, true, false, 0, {}};
     w.visit_group(*root, Matrix4::identity(), Inherited{}, 0);
     if (!w.camera_found) {
         diags.error(job.loc, "camera-not-in-scene",

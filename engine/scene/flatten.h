@@ -41,10 +41,20 @@ struct FlatScene {
     std::vector<Placement> lights;
 };
 
+// What an object's own `transform` (mi1 objects, legacy camera-space scenes) means. Its
+// direction is not confirmed by any source (language reference §16.1, open question 2):
+//   world_to_object  like an instance transform: parent (world or camera) space -> object space;
+//                    the default, the convention everywhere else in the format
+//   object_to_world  the inverse reading
+//   ignore           the matrix is not applied (mirage before 0.1 did this)
+enum class ObjectTransform : uint8_t { world_to_object, object_to_world, ignore };
+
 struct FlattenPolicy {
     // mental ray's defaults for flags nobody sets are not documented (language reference §16.2):
     // off by default, on with this switch.
     bool unset_flags_on = false;
+    // An object's own `transform` is the innermost factor of its placement (see ObjectTransform).
+    ObjectTransform object_transform = ObjectTransform::world_to_object;
     uint32_t max_depth = 64;
     uint64_t max_placements = 1ull << 24;
 };

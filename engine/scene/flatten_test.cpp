@@ -69,6 +69,53 @@ TEST(Flatten, InstanceTransformIsWorldToObject) {
     EXPECT_DOUBLE_EQ(c.z, -6);
 }
 
+// An object's own `transform` (mi1, camera-space scenes) is the innermost factor of its
+// placement; its direction is a policy because no source confirms it.
+TEST(Flatten, ObjectTransformFollowsThePolicy) {
+    struct Case {
+        ObjectTransform mode;
+        double x;  // where the object's origin lands in world space
+    };
+    // The instance puts the object's space at world x = +1 (its transform is translation(-1)); the
+    // object's own matrix is translation(-4): read world -> object it moves the origin to +4 more.
+    for (const Case& c : {Case{ObjectTransform::world_to_object, 5}, Case{ObjectTransform::object_to_world, -3},
+                          Case{ObjectTransform::ignore, 1}}) {
+        Scene s;
+        s.element<Options>("opt");
+        s.element<Camera>("cam");
+        s.element<Object>("box").transform = translation(-4, 0, 0);
+        s.instance("cam_i", "cam", Matrix4::identity());
+        s.instance("box_i", "box", translation(-1, 0, 0));
+        s.group("root", {"cam_i", "box_i"});
+        FlatScene flat;
+        FlattenPolicy policy;
+        policy.object_transform = c.mode;
+        ASSERT_TRUE(flatten(s.db, s.job(), policy, s.diags, flat));
+        ASSERT_EQ(flat.objects.size(), 1u);
+        const Vec3 origin = transform_point({0, 0, 0}, flat.objects[0].local_to_world);
+        EXPECT_DOUBLE_EQ(origin.x, c.x) << int(c.mode);
+        const Vec3 back = transform_point(origin, flat.objects[0].world_to_local);
+        EXPECT_NEAR(back.x, 0, 1e-12) << int(c.mode);
+    }
+}
+
+TEST(Flatten, SingularObjectTransformIsWarnedAndNotApplied) {
+    Scene s;
+    s.element<Options>("opt");
+    s.element<Camera>("cam");
+    Matrix4 flat_z = Matrix4::identity();
+    flat_z.m[10] = 0;
+    s.element<Object>("box").transform = flat_z;
+    s.instance("cam_i", "cam", Matrix4::identity());
+    s.instance("box_i", "box", translation(-1, 0, 0));
+    s.group("root", {"cam_i", "box_i"});
+    FlatScene flat;
+    ASSERT_TRUE(flatten(s.db, s.job(), FlattenPolicy{}, s.diags, flat));
+    ASSERT_EQ(flat.objects.size(), 1u);
+    EXPECT_DOUBLE_EQ(transform_point({0, 0, 0}, flat.objects[0].local_to_world).x, 1);
+    EXPECT_EQ(s.diags.warning_count(), 1u);
+}
+
 TEST(Flatten, NestedInstancesCompose) {
     Scene s;
     s.element<Options>("opt");
