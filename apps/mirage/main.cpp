@@ -92,6 +92,9 @@ int main(int argc, char** argv) {
     bool unset_flags_on = false;
     uint32_t max_errors = 20;
     std::vector<std::string> include_dirs;
+    std::vector<std::string> texture_dirs;
+    double texture_cache_mb = 256;
+    bool texture_fallback = false, make_tx = false;
     std::vector<std::string> files;
     app.add_flag("--parse-only", parse_only, "Read the files and report diagnostics; exit 0 if there are no errors");
     app.add_flag("--dump", dump, "Print the scene database in a stable text form (and each render job's placements)");
@@ -104,6 +107,21 @@ int main(int argc, char** argv) {
     app.add_flag("--fallback-shaders", fallback_shaders,
                  "Missing shader libraries or shaders are warnings: render them with a flagged fallback "
                  "(magenta surfaces, dark lights) instead of failing");
+    app.add_option("-T,--texture-dir", texture_dirs,
+                   "Add a folder to the texture search path (repeatable; after the scene's folder, before "
+                   "MI_TEXTURE_PATH)")
+        ->type_name("DIR")
+        ->allow_extra_args(false);
+    app.add_option("--texture-cache", texture_cache_mb, "Texture cache size in MB (OpenImageIO's TextureSystem)")
+        ->type_name("MB")
+        ->check(CLI::Range(1.0, 1048576.0))
+        ->capture_default_str();
+    app.add_flag("--texture-fallback", texture_fallback,
+                 "Missing or unreadable texture files are warnings: they render as a flagged stand-in colour "
+                 "(1 0 0.8) instead of failing");
+    app.add_flag("--make-tx", make_tx,
+                 "Before rendering, convert texture files that are untiled or have no MIP levels into tiled, "
+                 "MIP-mapped <name>.tx files beside them (reused while newer than the source)");
     app.add_option("-o,--output", output,
                    "Write the first colour output to FILE (format from its extension). A run of # becomes the "
                    "frame number, zero-padded (out.####.exr); without #, a scene with several render jobs "
@@ -221,6 +239,12 @@ int main(int argc, char** argv) {
             ro.search.scene_dir = std::filesystem::absolute(current_file).parent_path().string();
             ro.search.dirs = library_dirs;
             ro.fallback_shaders = fallback_shaders;
+            mirage::TextureSettings ts;
+            ts.dirs = texture_dirs;
+            ts.cache_mb = texture_cache_mb;
+            ts.fallback = texture_fallback;
+            mirage::TextureStore textures(mirage::texture_settings_with_log(ts), diags);
+            ro.textures = &textures;  // texture files are found and opened, so missing ones are reported
             mirage::ShaderRuntime runtime(db, flat, libraries, ro, diags);
             if (!runtime.build()) return;
             mirage::ThreadContext ctx;
@@ -240,6 +264,10 @@ int main(int argc, char** argv) {
             rj.library_dirs = library_dirs;
             rj.fallback_shaders = fallback_shaders;
             rj.threads = threads;
+            rj.textures.dirs = texture_dirs;
+            rj.textures.cache_mb = texture_cache_mb;
+            rj.textures.fallback = texture_fallback;
+            rj.textures.make_tx = make_tx;
             if (!samples.empty()) {
                 rj.samples_min = samples.front();
                 rj.samples_max = samples.back();

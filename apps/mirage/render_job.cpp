@@ -117,7 +117,7 @@ double cpu_seconds(const rusage& u) {
 // The end-of-render summary (-v 4 and up), one block in mental ray's manner: what was rendered,
 // time, rays by kind, geometry, memory.
 void print_summary(const FrameImage& image, const Renderer& renderer, const EmbreeScene& scene, const Device& device,
-                   int threads, double cpu_before) {
+                   const TextureStore& textures, int threads, double cpu_before) {
     const RenderStats& st = renderer.stats();
     rusage u{};
     getrusage(RUSAGE_SELF, &u);
@@ -150,10 +150,21 @@ void print_summary(const FrameImage& image, const Renderer& renderer, const Embr
                   format_bytes(double(device.peak_bytes.load())).c_str(),
                   format_bytes(double(frame_buffer_bytes(image))).c_str());
     out += line;
+    if (textures.stats().textures > 0) out += "mirage:   textures  " + textures.summary() + "\n";
     std::cerr << out;
 }
 
 }  // namespace
+
+TextureSettings texture_settings_with_log(TextureSettings s) {
+    s.log = [](TextureMessage level, const std::string& text) {
+        log_message(level == TextureMessage::progress ? LogLevel::progress
+                    : level == TextureMessage::info   ? LogLevel::info
+                                                      : LogLevel::warning,
+                    text);
+    };
+    return s;
+}
 
 std::string frame_output_path(const std::string& pattern, int64_t frame) {
     const size_t last = pattern.find_last_of('#');
@@ -179,6 +190,8 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
     ro.search.dirs = options.library_dirs;
     ro.fallback_shaders = options.fallback_shaders;
     ro.threads = threads;
+    TextureStore textures(texture_settings_with_log(options.textures), diags);
+    ro.textures = &textures;
     ShaderRuntime runtime(db, flat, libraries, ro, diags);
     if (!runtime.build()) return false;
     FramebufferLayout fb_layout;
@@ -242,7 +255,7 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
         std::cerr << "mirage: progress: 100% rendered, " << double(st.rays()) / std::max(st.seconds, 1e-9) / 1e6
                   << " million rays per second\n";
     if (!options.quiet && options.verbosity >= 4)
-        print_summary(image, renderer, scene, device, threads, cpu_seconds(usage_before));
+        print_summary(image, renderer, scene, device, textures, threads, cpu_seconds(usage_before));
     for (const std::string& f : runtime.fallbacks()) std::cerr << "mirage: fallback: " << f << "\n";
 
     OutputOptions oo;

@@ -9,6 +9,7 @@
 #include "engine/host/shader_library.h"
 #include "engine/scene/database.h"
 #include "engine/scene/flatten.h"
+#include "engine/texture/texture_store.h"
 
 namespace mirage {
 
@@ -24,7 +25,11 @@ struct RenderJobOptions {
     int region[4] = {0, 0, 0, 0};  // --region x0 y0 x1 y1: raster pixels (origin lower left), half-open
     bool quiet = false;
     int verbosity = 4;          // -v N, mental ray's scale: 5 and up print progress lines
+    TextureSettings textures;   // -T, --texture-cache, --texture-fallback, --make-tx
 };
+
+// Texture settings with messages routed to the host log (the colour decision at -v 5).
+TextureSettings texture_settings_with_log(TextureSettings s);
 
 // The -o path of a job of frame `frame`: the last run of '#' in `pattern` becomes the frame
 // number zero-padded to the run's length (wider numbers keep all their digits; a negative frame

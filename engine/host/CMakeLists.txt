@@ -6,7 +6,7 @@ add_library(mirage_host STATIC
   thread_context.cpp host_log.cpp
   shader_runtime.cpp shader_eval.cpp shader_lifecycle.cpp)
 add_library(mirage::host ALIAS mirage_host)
-target_link_libraries(mirage_host PUBLIC mirage::scene mirage::shaderapi ${CMAKE_DL_LIBS} Threads::Threads)
+target_link_libraries(mirage_host PUBLIC mirage::scene mirage::texture mirage::shaderapi ${CMAKE_DL_LIBS} Threads::Threads)
 mirage_target_warnings(mirage_host)
 
 # shader_bench: calls shaders on a constructed state outside a render (tests, the test kit). The

@@ -36,6 +36,7 @@
 #include "engine/host/trace_hooks.h"
 #include "engine/scene/database.h"
 #include "engine/scene/flatten.h"
+#include "engine/texture/texture_store.h"
 #include "shader.h"
 
 namespace mirage {
@@ -46,6 +47,9 @@ struct RuntimeOptions {
     SearchPath search;              // where `link` looks for libraries
     bool fallback_shaders = false;  // missing libraries/shaders: warn and use a fallback
     int threads = 1;                // render threads (sizes the per-thread shader slots)
+    // The texture system for file and inline-pixel textures (engine/texture). Null: their
+    // lookups return black and miFALSE (reported once), as in --check-shaders.
+    TextureStore* textures = nullptr;
 };
 
 // One light instance as shaders see it: placed, in world (internal) space.
@@ -78,6 +82,7 @@ struct TextureEntry {
     miTag tag = 0;
     const Texture* texture = nullptr;
     const miFunction* shader = nullptr;  // shader textures
+    const ImageTexture* image = nullptr; // file and inline-pixel textures, prepared at build()
 };
 
 enum class TagKind : uint8_t { none, function, string, light, material, texture, element };
@@ -136,6 +141,7 @@ public:
     const std::vector<std::unique_ptr<miFunction>>& functions() const { return functions_; }
     const FlatScene& scene() const { return scene_; }
     int threads() const { return options_in_.threads; }
+    TextureStore* textures() const { return options_in_.textures; }
 
     // ---- shading (thread safe; `state->ts` must be a ThreadContext of this runtime)
     void set_trace_hooks(const TraceHooks& hooks) { hooks_ = hooks; }

@@ -88,6 +88,10 @@ struct ThreadContext {
     void* renderer_data = nullptr;  // the renderer's per-thread data (engine/render)
     FramebufferStore* framebuffers = nullptr;  // mi_fb_*, mi_output_image_* (framebuffer_store.h); null: none
     FaultContext* fault = nullptr;  // this thread's fault context, set by ThreadScope (saves a TLS lookup per call)
+    // The texture system's per-thread data (OpenImageIO Perthread) and the store it belongs to;
+    // made on this thread's first image lookup (engine/host/api/api_textures.cpp).
+    void* texture_thread = nullptr;
+    const void* texture_owner = nullptr;
     std::vector<miTag> light_list;               // scratch of mi_*_lightlist (their results live in the arena)
     Arena arena;                           // eval caches and host-made child states
     // mi_par_random's position in its stream. The renderer resets it at the start of each eye

@@ -31,6 +31,10 @@ struct TraceHooks {
     // segment's medium is state->refraction_volume); true: mi_continue_shadow_seg
     // (state->volume). Null (the empty world): nothing beyond occludes.
     miBoolean (*trace_shadow_segment)(void* self, miColor* result, miState* state, miBoolean keep_volume) = nullptr;
+    // The hit triangle of `state` (state->pri, pri_idx) in its object's space: its three corners
+    // `pos` and texture space `space`'s coordinates at them `tex`. False: no hit, no such space,
+    // or no renderer (null hook). Used for texture footprints (api_textures.cpp).
+    miBoolean (*triangle_texture)(void* self, const miState* state, int space, miVector pos[3], miVector tex[3]) = nullptr;
 };
 
 // Hooks for a world without geometry (see above). They need the runtime of the state's thread.

@@ -484,4 +484,34 @@ void EmbreeScene::fill_state(const RTCRayHit& rh, miState& state, HitStorage& st
     if (num_textures) *num_textures = textures;
 }
 
+bool EmbreeScene::triangle_texture(const void* pri, int pri_idx, int space, miVector pos[3], miVector tex[3]) {
+    if (!pri || pri_idx < 0 || space < 0 || space >= MAX_TEX) return false;
+    const Geometry& geo = *static_cast<const Geometry*>(pri);
+    const size_t prim = size_t(pri_idx);
+    if (prim >= geo.triangles) return false;
+    if (geo.group) {
+        const Group& g = *geo.group;
+        const VertexLayout& L = g.layout;
+        if (space >= int(L.tex)) return false;
+        const uint32_t stride = L.stride(), per_tex = L.tex_bump ? 3u : 1u;
+        const uint32_t slot = 1u + L.normal + L.deriv + uint32_t(space) * per_tex;
+        for (size_t k = 0; k < 3; ++k) {
+            pos[k] = to_mi(to_v3(g.vectors[geo.positions[prim * 3 + k]]));
+            tex[k] = to_mi(to_v3(g.vectors[g.vertices[size_t(geo.vertices[prim * 3 + k]) * stride + slot]]));
+        }
+        return true;
+    }
+    if (!geo.trilist || uint32_t(space) >= geo.tex_count) return false;
+    const TriList& tl = *geo.trilist;
+    const uint32_t* tri = tl.triangles.data() + prim * geo.per_triangle + (geo.per_triangle - 3);
+    for (int k = 0; k < 3; ++k) {
+        const float* tv = tl.vertex_data.data() + size_t(tri[k]) * geo.per_vertex;
+        pos[k] = {tv[0], tv[1], tv[2]};
+        float t[3] = {0, 0, 0};
+        for (uint32_t d = 0; d < geo.tex_dim[space] && d < 3; ++d) t[d] = tv[geo.tex_offset[space] + d];
+        tex[k] = {t[0], t[1], t[2]};
+    }
+    return true;
+}
+
 }  // namespace mirage

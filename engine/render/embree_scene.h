@@ -73,6 +73,10 @@ public:
     bool any_face_restriction() const;
     // Every material a hit can report (placements', per-polygon and by-label), each once.
     std::vector<miTag> materials() const;
+    // The triangle of a hit (state->pri and pri_idx, as fill_state set them) in its object's
+    // space: its corners and texture space `space`'s coordinates at them (x, y, z; missing
+    // components 0). False for another kind of primitive or a space the triangle does not have.
+    static bool triangle_texture(const void* pri, int pri_idx, int space, miVector pos[3], miVector tex[3]);
 
 private:
     struct Impl;

@@ -55,7 +55,14 @@ double Renderer::progress() const {
     return total ? double(impl_->pixels_done.load(std::memory_order_relaxed)) / double(total) : 0.0;
 }
 
-TraceHooks Renderer::hooks() { return impl_->tracer.hooks(); }
+TraceHooks Renderer::hooks() {
+    TraceHooks h = impl_->tracer.hooks();
+    // Texture footprints need the hit triangle's texture coordinates (api_textures.cpp).
+    h.triangle_texture = [](void*, const miState* state, int space, miVector pos[3], miVector tex[3]) -> miBoolean {
+        return state && EmbreeScene::triangle_texture(state->pri, state->pri_idx, space, pos, tex) ? miTRUE : miFALSE;
+    };
+    return h;
+}
 
 bool Renderer::shader_crashed() const { return impl_->faulted.load(); }
 

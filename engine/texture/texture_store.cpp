@@ -119,6 +119,8 @@ const ImageTexture* TextureStore::prepare(const Texture& t, const std::string& s
             result = as_error ? nullptr : fallback(t, img);
         } else {
             ImageLayout layout = inspect_image(path);
+            // A file of one tile or less gains nothing from tiles and MIP levels: no note for it.
+            const bool small = layout.width <= 64 && layout.height <= 64;
             if (layout.readable && !(layout.tiled && layout.mipmapped)) {
                 const std::string tx = existing_tx_for(path);
                 if (!tx.empty()) {
@@ -136,7 +138,7 @@ const ImageTexture* TextureStore::prepare(const Texture& t, const std::string& s
                         message(TextureMessage::warning, "texture \"" + t.name + "\": --make-tx could not convert " + path +
                                                            ": " + error + "; reading it as it is");
                     }
-                } else {
+                } else if (!small) {
                     message(TextureMessage::info, "texture \"" + t.name + "\": " + path + " is " +
                                                     (layout.tiled ? "" : "untiled") +
                                                     (!layout.tiled && !layout.mipmapped ? " and " : "") +

@@ -207,7 +207,7 @@ TEST(TextureStore, FileTexelsOriginWrapAndFilters) {
 TEST(TextureStore, EightBitFileIsLinearised) {
     Fixture f;
     const fs::path dir = temp_dir("png");
-    OIIO::ImageBuf buf(OIIO::ImageSpec(2, 2, 3, OIIO::TypeDesc::UINT8));
+    OIIO::ImageBuf buf(OIIO::ImageSpec(128, 128, 3, OIIO::TypeDesc::UINT8));
     const float grey[3] = {128 / 255.0f, 128 / 255.0f, 128 / 255.0f};
     OIIO::ImageBufAlgo::fill(buf, grey);
     ASSERT_TRUE(buf.write((dir / "grey.png").string()));
@@ -216,7 +216,7 @@ TEST(TextureStore, EightBitFileIsLinearised) {
     const ImageTexture* img = store.prepare(t, dir.string());
     ASSERT_TRUE(img);
     EXPECT_EQ(img->colour, TextureColourRule::srgb);
-    // An untiled file without MIP levels gets the one-line note.
+    // An untiled file without MIP levels (larger than one tile) gets the one-line note.
     EXPECT_TRUE(f.said("grey.png is untiled and without MIP levels; --make-tx would make a tiled, MIP-mapped"));
     float rgba[4];
     ASSERT_TRUE(store.lookup(*img, store.create_thread_data(), 0.3f, 0.3f, {}, TextureFilterMode::closest, rgba));

@@ -19,6 +19,7 @@ render_test_shader(trace_shaders ${CMAKE_CURRENT_SOURCE_DIR}/shaders/trace_shade
 render_test_shader(crash_shader ${PROJECT_SOURCE_DIR}/tests/cli/crash_shader.c)
 render_test_shader(output_invert ${CMAKE_CURRENT_SOURCE_DIR}/shaders/output_invert.c)
 render_test_shader(fb_writer ${CMAKE_CURRENT_SOURCE_DIR}/shaders/fb_writer.c)
+render_test_shader(footprint_probe ${CMAKE_CURRENT_SOURCE_DIR}/shaders/footprint_probe.c)
 add_custom_target(render_test_shaders DEPENDS ${render_test_shaders})
 
 add_executable(render_picture_tests
@@ -32,6 +33,7 @@ add_executable(render_picture_tests
   render_regression_test.cpp
   render_sampling_test.cpp
   render_shadow_modes_test.cpp
+  render_texture_test.cpp
   render_tracing_test.cpp
   ../test_support.cpp)
 target_link_libraries(render_picture_tests PRIVATE mirage::parser mirage::dep::oiio GTest::gtest_main)
@@ -43,7 +45,8 @@ target_compile_definitions(render_picture_tests PRIVATE
   MIRAGE_TRACE_SHADER_DIR="${render_test_shader_dir}"
   MIRAGE_CLI_SHADER_DIR="${render_test_shader_dir}"
   MIRAGE_OUTPUT_SHADER_DIR="${render_test_shader_dir}"
-  MIRAGE_FB_SHADER_DIR="${render_test_shader_dir}")
+  MIRAGE_FB_SHADER_DIR="${render_test_shader_dir}"
+  MIRAGE_TEXTURE_SHADER_DIR="${render_test_shader_dir}")
 add_dependencies(render_picture_tests mirage mirage_base_shaders mirage_base_mi render_test_shaders)
 mirage_target_warnings(render_picture_tests)
 gtest_discover_tests(render_picture_tests TEST_PREFIX "render." DISCOVERY_TIMEOUT 60)

@@ -115,6 +115,7 @@ const std::vector<std::string> kRegressionScenes = {
     "texture_graph",         // mib_texture_vector -> remap -> checkerboard -> lambert diffuse
     "mi1_phong",             // the mi1 dialect (frame / view, camera space)
     "features_cornell",      // unified sampling, Mitchell filter, object light, shadow segments, camera fog
+    "textured_plane",        // an 8-bit PNG and an inline 16-bit texture through mib_texture_lookup(2)
 };
 
 INSTANTIATE_TEST_SUITE_P(Scenes, RenderRegression, ::testing::ValuesIn(kRegressionScenes),
@@ -388,6 +389,38 @@ TEST(RegressionAnalytic, TextureGraphChecker) {
         return bx == by ? Color{0.8, 0.8, 0.8} : Color{0.5, 0.1, 0.1};
     };
     EXPECT_GT(check_uniform_pixels(img, model, 2e-3), 2500);
+}
+
+TEST(RegressionAnalytic, TexturedPlaneBlocks) {
+    OIIO::ImageBuf img = rendered("textured_plane");
+    ASSERT_TRUE(img.initialized());
+    const V eye{0, 0, 5};
+    auto srgb = [](double e) { return e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4); };
+    auto frac = [](double v) { return v - std::floor(v); };
+    // Inside a block of 2 x 2 equal texels, at least half a texel from its edges, or nullopt.
+    auto inner = [](double texel) { const double f = std::fmod(texel, 2.0); return f >= 0.5 && f <= 1.5; };
+    auto model = [&](double rx, double ry) -> std::optional<Color> {
+        const V d = eye_dir(rx, ry);
+        const V p = eye + (-eye.z / d.z) * d;
+        if (std::fabs(p.x) > 2 || std::fabs(p.y) > 2) return Color{0, 0, 0};
+        if (p.x < 0) {
+            const double tx = (p.x + 2) / 2 * 8, ty = (p.y + 2) / 4 * 8;  // texels, lower-left origin
+            if (!inner(tx) || !inner(ty)) return std::nullopt;
+            const int bi = int(tx / 2), bj = int(ty / 2);
+            return Color{srgb((60 * bi + 30) / 255.0), srgb((60 * bj + 30) / 255.0), srgb(128 / 255.0)};
+        }
+        const double tx = frac(2 * p.x / 2) * 4, ty = frac(2 * (p.y + 2) / 4) * 4;  // factor 2
+        if (!inner(tx) || !inner(ty)) return std::nullopt;
+        const int bi = int(tx / 2), bj = int(ty / 2);
+        static const Color kBlocks[2][2] = {{{1, 0, 0}, {0, 1, 0}}, {{0, 0, 1}, {0.5, 0.5, 0.5}}};  // [bj][bi]
+        Color c = kBlocks[bj][bi];
+        if (bi == 1 && bj == 1) c = {32768 / 65535.0, 32768 / 65535.0, 32768 / 65535.0};
+        return c;
+    };
+    EXPECT_GT(check_uniform_pixels(img, model, 2e-3), 1500);
+    // The lower-left corner of the PNG is the darkest block, at the plane's lower-left corner
+    // (file row 63 - raster y): the origin convention.
+    EXPECT_LT(ch(img, 10, 64 - 10, 1), ch(img, 10, 10, 1));
 }
 
 TEST(RegressionAnalytic, Mi1PhongFloorAndShadow) {

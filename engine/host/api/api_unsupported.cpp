@@ -1,5 +1,5 @@
 // The host functions shader.h declares [unsupported]: photons and photon storage, irradiance
-// and final gathering, filtered texture lookups and the texture filter helpers, the
+// and final gathering, mi_texture_interpolate, mi_tri_vectors, the
 // mi_call_photon(vol)_material variants, scatter-type choice, phenomenon cloning and cache
 // flushing, and a few database and geometry queries. They exist so that shader libraries
 // referencing them load. Each call reports the function once
@@ -16,9 +16,6 @@ namespace {
 
 void set_black(miColor* c) {
     if (c) *c = miColor{0.0f, 0.0f, 0.0f, 0.0f};
-}
-void set_zero(miVector* v) {
-    if (v) *v = miVector{0.0f, 0.0f, 0.0f};
 }
 template <typename T>
 void set_zero(T* p) {
@@ -58,23 +55,6 @@ miBoolean mi_ray_offset(const miState*, double* offset) {
 
 // ---- 8.5 Textures --------------------------------------------------------------------------
 
-miBoolean mi_lookup_filter_color_texture(miColor* result, miState*, miTag, const miTexfilter*,
-                                         miMatrix) {
-    return unsupported_color("mi_lookup_filter_color_texture", result);
-}
-miBoolean mi_texture_filter_project(miVector p[3], miVector t[3], miState*, miScalar, miUint) {
-    mirage::report_unsupported("mi_texture_filter_project");
-    for (int i = 0; i < 3; ++i) {
-        if (p) set_zero(&p[i]);
-        if (t) set_zero(&t[i]);
-    }
-    return miFALSE;
-}
-miBoolean mi_texture_filter_transform(miMatrix st, miVector*, miVector*) {
-    mirage::report_unsupported("mi_texture_filter_transform");
-    if (st) std::memset(st, 0, sizeof(miMatrix));
-    return miFALSE;
-}
 miBoolean mi_texture_interpolate(miState*, miUint, miScalar*) {
     mirage::report_unsupported("mi_texture_interpolate");
     return miFALSE;
@@ -86,13 +66,6 @@ miBoolean mi_tri_vectors(miState*, int, int, miVector** a, miVector** b, miVecto
     set_zero(c);
     return miFALSE;
 }
-miBoolean mi_raster_unit(miState*, miVector* x, miVector* y) {
-    mirage::report_unsupported("mi_raster_unit");
-    set_zero(x);
-    set_zero(y);
-    return miFALSE;
-}
-
 // ---- 8.9 Scatter type ----------------------------------------------------------------------
 
 // miRAY_NONE: "no scattering chosen" [assumed; mental ray would return a miPHOTON_* type].
