@@ -57,6 +57,7 @@ struct ShaderBench::Impl {
     Database db;
     FlatScene scene;
     ShaderLibraries libraries;
+    std::unique_ptr<TextureStore> textures;  // outlives the runtime
     std::unique_ptr<ShaderRuntime> runtime;
     ThreadContext ctx;
     std::unique_ptr<ThreadScope> scope;
@@ -114,6 +115,15 @@ bool ShaderBench::load(std::string_view mi_text, std::string_view virtual_path) 
     opt.search.dirs = m.options.library_dirs;
     opt.fallback_shaders = m.options.fallback_shaders;
     opt.threads = std::max(1, m.options.threads);
+    TextureSettings ts;
+    ts.dirs = m.options.texture_dirs;
+    ts.fallback = m.options.texture_fallback;
+    ts.log = [&m](TextureMessage, const std::string& text) {
+        std::lock_guard<std::mutex> lock(m.log_mutex);
+        m.log.push_back("texture: " + text);
+    };
+    m.textures = std::make_unique<TextureStore>(ts, m.diags);
+    opt.textures = m.textures.get();
     for (const BuiltinShader& b : m.options.builtins) m.libraries.add_builtin(b);
     m.runtime = std::make_unique<ShaderRuntime>(m.db, m.scene, m.libraries, opt, m.diags);
     if (!m.runtime->build()) return false;

@@ -45,6 +45,11 @@ struct ShaderBenchOptions {
     bool capture_log = true;                // collect log lines in log() instead of stderr
     int threads = 1;                        // render threads the runtime is built for (TLS slots)
     std::vector<BuiltinShader> builtins;    // shaders compiled into the program (ShaderLibraries::add_builtin)
+    // Image textures: found in the scene's folder (that of virtual_path), these (like -T) and
+    // MI_TEXTURE_PATH; read through the texture system (engine/texture). Lookups have no
+    // footprint (no geometry): they read the finest level.
+    std::vector<std::string> texture_dirs;
+    bool texture_fallback = false;          // like --texture-fallback
 };
 
 class ShaderBench {

@@ -107,7 +107,8 @@ TEST(TextureMipmap, ReducesAliasingOnARecedingCheckerboard) {
         ASSERT_TRUE(OIIO::ImageBufAlgo::checker(chk, 8, 8, 1, black, white));
         ASSERT_TRUE(chk.write((dir / "checker.exr").string()));
     }
-    auto scene = [&](bool filter) {
+    // filter: the texture says `filter`; elliptical: looked up by mib_texture_filter_lookup.
+    auto scene = [&](bool filter, bool elliptical = false) {
         return std::string("link \"base.so\"\n$include <base.mi>\n"
                            "options \"opt\" samples 0 0 shadow off end options\n"
                            "camera \"cam\" resolution 96 64 aperture 2 focal 1 aspect 1.5 end camera\n"
@@ -117,7 +118,10 @@ TEST(TextureMipmap, ReducesAliasingOnARecedingCheckerboard) {
                            "instance \"sun_i\" \"sun\" end instance\n") +
                (filter ? "filter " : "") +
                "color texture \"img\" \"checker.exr\"\n"
-               "shader \"look\" \"mib_texture_lookup2\" (\"tex\" \"img\", \"factor\" 1)\n"
+               "shader \"uv\" \"mib_texture_vector\" (\"select\" 0)\n" +
+               (elliptical ? "shader \"look\" \"mib_texture_filter_lookup\" (\"tex\" \"img\", \"coord\" = \"uv\", "
+                             "\"bilinear\" on)\n"
+                           : "shader \"look\" \"mib_texture_lookup2\" (\"tex\" \"img\", \"factor\" 1)\n") +
                "material \"m\" \"mib_illum_lambert\" (\"ambience\" 0 0 0, \"diffuse\" = \"look\", \"lights\" "
                "[\"sun_i\"]) end material\n"
                "object \"floor\" visible on shadow on trace on\n  group\n"
@@ -130,6 +134,7 @@ TEST(TextureMipmap, ReducesAliasingOnARecedingCheckerboard) {
     };
     write_text((dir / "plain.mi").string(), scene(false));
     write_text((dir / "filtered.mi").string(), scene(true));
+    write_text((dir / "elliptical.mi").string(), scene(false, true));
     auto render = [&](const std::string& mi, const std::string& out, int level) {
         const auto r = run_mirage({(dir / mi).string(), "--samples", std::to_string(level), std::to_string(level), "-o",
                                    (dir / out).string()});
@@ -139,13 +144,24 @@ TEST(TextureMipmap, ReducesAliasingOnARecedingCheckerboard) {
     OIIO::ImageBuf ref = render("plain.mi", "ref.exr", 4);  // 4^4 = 256 samples per pixel
     OIIO::ImageBuf point = render("plain.mi", "point.exr", 0);
     OIIO::ImageBuf mip = render("filtered.mi", "mip.exr", 0);
-    ASSERT_TRUE(ref.initialized() && point.initialized() && mip.initialized());
+    OIIO::ImageBuf ell = render("elliptical.mi", "elliptical.exr", 0);
+    ASSERT_TRUE(ref.initialized() && point.initialized() && mip.initialized() && ell.initialized());
     const auto c_point = OIIO::ImageBufAlgo::compare(point, ref, 0.05f, 0.05f);
     const auto c_mip = OIIO::ImageBufAlgo::compare(mip, ref, 0.05f, 0.05f);
-    std::printf("receding checkerboard, RMS against 256 spp: unfiltered 1 spp %.4f, MIP-mapped 1 spp %.4f\n",
-                c_point.rms_error, c_mip.rms_error);
+    const auto c_ell = OIIO::ImageBufAlgo::compare(ell, ref, 0.05f, 0.05f);
+    std::printf("receding checkerboard, RMS against 256 spp: unfiltered 1 spp %.4f, MIP-mapped 1 spp %.4f, "
+                "mib_texture_filter_lookup 1 spp %.4f\n",
+                c_point.rms_error, c_mip.rms_error, c_ell.rms_error);
     EXPECT_GT(c_point.rms_error, 0.05);  // the unfiltered render does alias
     EXPECT_LT(c_mip.rms_error, 0.6 * c_point.rms_error);
+    EXPECT_LT(c_ell.rms_error, 0.6 * c_point.rms_error);
+    // The same picture for any thread count (OpenImageIO's lookups are pure functions).
+    const auto one = run_mirage({(dir / "filtered.mi").string(), "--threads", "1", "-o", (dir / "t1.exr").string()});
+    const auto two = run_mirage({(dir / "filtered.mi").string(), "--threads", "2", "-o", (dir / "t2.exr").string()});
+    ASSERT_EQ(one.exit_code, 0) << one.output;
+    ASSERT_EQ(two.exit_code, 0) << two.output;
+    const auto same = OIIO::ImageBufAlgo::compare(read(dir / "t1.exr"), read(dir / "t2.exr"), 0.0f, 0.0f);
+    EXPECT_EQ(same.maxerror, 0.0);
 }
 
 TEST(TextureFiles, MissingFileNamesEveryFolderSearched) {

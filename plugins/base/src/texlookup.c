@@ -24,17 +24,27 @@
  *
  * mib_texture_filter_lookup (color texture tex, vector coord, scalar eccmax, scalar maxminor,
  *     scalar disc_r, boolean bilinear, integer space, shader remap) -> color, version 3
- *   Elliptical (pyramid) filtering is not supported by the mirage host (filtered lookups are
- *   [unsupported] in shader.h): this falls back to the plain mi_lookup_color_texture at coord.
- *   The filter parameters and the remap shader (used by the filter to remap its footprint)
- *   are not evaluated.
+ *   Elliptical (pyramid) filtering, the host's way (shader.h 8.5): mi_texture_filter_project
+ *   projects a disc of radius disc_r raster pixels (0 means 0.3 [assumed default]) at the hit
+ *   into texture space `space`, giving the coordinates t[0..2] of the hit and of the disc's two
+ *   radii; when remap is set it is called on each of them as a texture shader with state->tex
+ *   set to the coordinate [assumed calling convention], its vector result replacing it;
+ *   mi_texture_filter_transform makes the ellipse's matrix, re-centred on coord (which the
+ *   caller has usually remapped the same way), and mi_lookup_filter_color_texture filters with
+ *   eccmax (0 means 20 [assumed]), maxminor (0: no limit) and bilinear. When the footprint
+ *   cannot be projected (no hit triangle, no such texture space) or tex is a shader texture,
+ *   this is the plain mi_lookup_color_texture at coord.
  *
  * mib_texture_filter_lookup_2 (color texture tex, vector coord, transform transform,
  *     vector repeat, boolean alt_x, alt_y, torus_x, torus_y, vector min, max,
  *     boolean bicubic) -> color, version 2
  *   coord is remapped exactly like mib_texture_remap does it in x and y (transform when
  *   transform[15] != 0, then repeat, alternate, torus, min/max crop; no offset; z is only
- *   transformed), then looked up unfiltered as above (filtering unsupported; bicubic ignored).
+ *   transformed). The footprint is texture space 0's projected disc (radius 0.3 pixels, as
+ *   above) taken through the same transform (its 3x3 part) and repeat factors (0 means 1), so
+ *   the ellipse is continuous across the repeats and seams; then an elliptical, bilinear lookup
+ *   at the remapped coord (eccmax 20). bicubic is not supported [the host's filter is
+ *   bilinear]. Without a footprint: the plain lookup at the remapped coord.
  *
  * mib_lookup_background (vector zoom, vector pan, boolean torus_u, boolean torus_v,
  *     color texture tex) -> color, version 1
@@ -182,6 +192,51 @@ DLLEXPORT miBoolean mib_texture_filter_lookup(miColor *result, miState *state,
 {
     miTag tex = *mi_eval_tag(&paras->tex);
     miVector c = *mi_eval_vector(&paras->coord);
+    miScalar eccmax = *mi_eval_scalar(&paras->eccmax);
+    miScalar maxminor = *mi_eval_scalar(&paras->maxminor);
+    miScalar disc_r = *mi_eval_scalar(&paras->disc_r);
+    miBoolean bilinear = *mi_eval_boolean(&paras->bilinear);
+    miInteger space = *mi_eval_integer(&paras->space);
+    miTag remap = *mi_eval_tag(&paras->remap);
+    miVector p[3], t[3];
+    miMatrix st;
+    miTexfilter filter;
+    int i;
+
+    if (tex == miNULLTAG) {
+        *result = lookup_black;
+        return miFALSE;
+    }
+    if (disc_r <= 0.0f) disc_r = 0.3f;
+    if (space < 0) space = 0;
+    if (mi_texture_filter_project(p, t, state, disc_r, (miUint)space)) {
+        if (remap != miNULLTAG) {
+            miVector saved = state->tex;
+            for (i = 0; i < 3; i++) {
+                miColor out; /* large enough for the vector result */
+                state->tex = t[i];
+                if (mi_call_shader_x(&out, miSHADER_TEXTURE, state, remap, NULL)) {
+                    t[i].x = out.r;
+                    t[i].y = out.g;
+                    t[i].z = out.b;
+                }
+            }
+            state->tex = saved;
+        }
+        if (mi_texture_filter_transform(st, p, t)) {
+            memset(&filter, 0, sizeof filter);
+            filter.eccmax = eccmax > 0.0f ? eccmax : 20.0f;
+            filter.max_minor = maxminor;
+            filter.circle_radius = disc_r;
+            filter.bilinear = bilinear;
+            st[12] = c.x;
+            st[13] = c.y;
+            st[14] = c.z;
+            if (mi_lookup_filter_color_texture(result, state, tex, &filter, st)) return miTRUE;
+            *result = lookup_black;
+            return miFALSE;
+        }
+    }
     return lookup_at(result, state, tex, c.x, c.y, c.z);
 }
 
@@ -209,7 +264,7 @@ DLLEXPORT miBoolean mib_texture_filter_lookup_2(miColor *result, miState *state,
     miTag tex = *mi_eval_tag(&paras->tex);
     miVector c = *mi_eval_vector(&paras->coord);
     miMatrix m;
-    miVector repeat, lo, hi;
+    miVector repeat, lo, hi, p[3], t[3];
     miBoolean alt_x, alt_y, torus_x, torus_y;
 
     memcpy(m, mi_eval_transform(paras->transform), sizeof(miMatrix));
@@ -224,6 +279,33 @@ DLLEXPORT miBoolean mib_texture_filter_lookup_2(miColor *result, miState *state,
     if (m[15] != 0.0f) mi_point_transform(&c, &c, m);
     c.x = mirage_base_remap_component(c.x, repeat.x, alt_x, torus_x, lo.x, hi.x);
     c.y = mirage_base_remap_component(c.y, repeat.y, alt_y, torus_y, lo.y, hi.y);
+    if (tex != miNULLTAG && mi_texture_filter_project(p, t, state, 0.3f, 0)) {
+        miVector a, b;
+        miTexfilter filter;
+        miMatrix st;
+        mi_vector_sub(&a, &t[1], &t[0]);
+        mi_vector_sub(&b, &t[2], &t[0]);
+        if (m[15] != 0.0f) {
+            mi_vector_transform(&a, &a, m);
+            mi_vector_transform(&b, &b, m);
+        }
+        a.x *= repeat.x != 0.0f ? repeat.x : 1.0f;
+        b.x *= repeat.x != 0.0f ? repeat.x : 1.0f;
+        a.y *= repeat.y != 0.0f ? repeat.y : 1.0f;
+        b.y *= repeat.y != 0.0f ? repeat.y : 1.0f;
+        t[0] = c;
+        mi_vector_add(&t[1], &c, &a);
+        mi_vector_add(&t[2], &c, &b);
+        if (mi_texture_filter_transform(st, p, t)) {
+            memset(&filter, 0, sizeof filter);
+            filter.eccmax = 20.0f;
+            filter.circle_radius = 0.3f;
+            filter.bilinear = miTRUE;
+            if (mi_lookup_filter_color_texture(result, state, tex, &filter, st)) return miTRUE;
+            *result = lookup_black;
+            return miFALSE;
+        }
+    }
     return lookup_at(result, state, tex, c.x, c.y, c.z);
 }
 

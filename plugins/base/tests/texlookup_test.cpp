@@ -2,9 +2,8 @@
 // lookup2, filter_lookup, filter_lookup_2, mib_lookup_background, spherical, cube1, cube6,
 // cylindrical.
 //
-// Image textures need the host's texture support (issue 5), so every lookup here goes to a
-// SHADER texture (`color texture "t" "shader" (...)`), whose coordinate is the lookup
-// coordinate: mib_texture_vector select -11 reads state->tex, which mi_lookup_color_texture
+// Every lookup here goes to a SHADER texture (`color texture "t" "shader" (...)`; image files
+// are in teximage_test.cpp), whose coordinate is the lookup coordinate: mib_texture_vector select -11 reads state->tex, which mi_lookup_color_texture
 // sets for a shader texture. The textures:
 //   "chkt"   checkerboard, xsize 0.5, ysize 0.4, zsize 0.5, color<x><y><z> = (x, y, z, 1):
 //            a result names the quadrant (bit x = u >= 0.5, bit y = v >= 0.4)
