@@ -70,16 +70,18 @@
  *                  with the trace depth limits applied by the host. Until a renderer installs
  *                  its scene (and in the shader test bench) the world is empty: rays leave the
  *                  scene and get the environment, shadow rays are unoccluded, probes miss.
- *   [textures]     colour/scalar/vector texture lookups and mi_texture_info: shader textures
- *                  work; image and inline-pixel textures need the texture system and return
- *                  black (miFALSE) until it is there, reported once.
+ *   [textures]     colour/scalar/vector texture lookups, mi_texture_info, the elliptical
+ *                  filter (mi_lookup_filter_color_texture, mi_texture_filter_project,
+ *                  mi_texture_filter_transform) and mi_raster_unit: shader textures are
+ *                  called; image files (every format OpenImageIO reads, tiled .tx preferred) and
+ *                  inline-pixel textures are read by the host's texture system (OpenImageIO's
+ *                  TextureSystem; see section 8.4 for the coordinate conventions).
  *   [unsupported]  declared only so that existing sources compile and link. The host exports
  *                  them, returns miFALSE / zero / NULL results (black colours) and reports "not
  *                  supported" (a warning, once per function): photons and photon storage,
- *                  irradiance and final gathering, filtered texture lookups and texture filter
- *                  helpers, mi_call_{photon,photonvol}_material, mi_choose_scatter_type, phenomenon
- *                  cloning and cache flushing, mi_tri_vectors, mi_raster_unit,
- *                  mi_ray_falloff, mi_ray_offset, mi_texture_interpolate,
+ *                  irradiance and final gathering, mi_call_{photon,photonvol}_material,
+ *                  mi_choose_scatter_type, phenomenon cloning and cache flushing,
+ *                  mi_tri_vectors, mi_ray_falloff, mi_ray_offset, mi_texture_interpolate,
  *                  mi_db_access_type/mi_db_type/mi_db_size, mi_shader_info.
  *
  * Deliberately NOT declared (sources using them fail to compile, which is better than a silent
@@ -715,14 +717,34 @@ int mi_global_lights_info(miTag **lights);
 /* ---- 8.4 Textures [textures] ------------------------------------------------------------ */
 
 /* Look up texture `tex` (a colour/scalar/vector texture tag: an image or a texture shader) at
- * coord. miFALSE: no such texture (result untouched). */
+ * coord (NULL: state->tex). A texture shader is called with state->tex = *coord. An image:
+ *   - coord->x, coord->y = (u, v): u to the right, v UP; (0, 0) is the LOWER-left corner of the
+ *     image, (1, 1) the upper right (mental ray's convention; image files store their top row
+ *     first, the host turns them over). coord->z is ignored by 2-D images;
+ *   - the image repeats: a coordinate outside [0, 1) drops its integer part (-0.25 reads 0.75);
+ *   - texel i of a row covers [i / width, (i + 1) / width). A texture without `filter` is read
+ *     bilinearly between texel centres ((i + 0.5) / width, wrapping across the edges) at its
+ *     finest level; a `filter [scale]` texture is MIP-mapped, its footprint the raster pixel at
+ *     the hit (mi_raster_unit) taken into texture space through the hit triangle's texture
+ *     coordinates [mirage: there are no ray differentials], times scale;
+ *   - results: colour = R G B A (grey images replicate into R, G and B; no alpha: 1); scalar =
+ *     the first channel; vector = R G B. Colour textures stored as 8-bit integers are
+ *     sRGB-encoded and returned linear; other storage is returned as stored; scalar and vector
+ *     textures are data and never converted;
+ *   - inline textures `[w h [depth]]`: depth = bytes per component (1, or 2 = 16-bit big-endian),
+ *     components per pixel = bytes / (w h depth) (1 to 4), the FIRST row is the BOTTOM one.
+ * miFALSE: no such texture (result black), or a file that failed to read mid-render (result
+ * the flagged fallback colour (1, 0, 0.8, 1), also what --texture-fallback stand-ins return,
+ * with miTRUE). */
 miBoolean mi_lookup_color_texture(miColor *result, miState *state, miTag tex, miVector *coord);
 miBoolean mi_lookup_scalar_texture(miScalar *result, miState *state, miTag tex, miVector *coord);
 miBoolean mi_lookup_vector_texture(miVector *result, miState *state, miTag tex, miVector *coord);
-/* Resolution and parameter block of a texture (any output may be NULL). */
+/* Resolution and parameter block of a texture (any output may be NULL): an image's width and
+ * height in texels (finest level) and NULL; a shader texture's 0 x 0 and its parameters. */
 void mi_texture_info(miTag tex, int *xres, int *yres, void **paras);
 
-/* ---- 8.5 Textures [unsupported] --------------------------------------------------------- */
+/* ---- 8.5 Filtered texture lookups [textures, except mi_texture_interpolate, mi_tri_vectors:
+ *      unsupported] ---------------------------------------------------------------------- */
 
 /* Elliptical filter settings of mi_lookup_filter_color_texture. Field types [assumed]. */
 typedef struct miTexfilter {
@@ -733,18 +755,32 @@ typedef struct miTexfilter {
     int spare[10];          /* reserved, zero */
 } miTexfilter;
 
+/* Elliptical lookup of image texture `tex`, coordinates as in 8.4. st (from
+ * mi_texture_filter_transform): row 3 = the centre (u, v), rows 0 and 1 = the ellipse's two
+ * conjugate semi-axes in (u, v). eccmax limits the ratio of the axes (the minor one grows; 0:
+ * 20), max_minor the minor axis in texels (0: no limit), bilinear interpolates within a MIP
+ * level (else the closest texel); circle_radius is informational (already in st). A shader
+ * texture is called at the centre. */
 miBoolean mi_lookup_filter_color_texture(miColor *result, miState *state, miTag tex,
                                          const miTexfilter *filter, miMatrix st);
-/* Filter helpers; result types [assumed]. */
+/* p[0] = state->point; p[1], p[2] = the point moved disc_r raster pixels in raster x and y on
+ * the tangent plane (internal space); t[i] = texture space `space`'s coordinate at p[i], by the
+ * hit triangle's linear interpolation (t[0] = state->tex_list[space]). miFALSE (all zero) when
+ * the state has no hit triangle or no such texture space. */
 miBoolean mi_texture_filter_project(miVector p[3], miVector t[3], miState *state,
                                     miScalar disc_r, miUint space);
+/* st from three projected points: row 0 = t[1] - t[0], row 1 = t[2] - t[0], row 2 = (0 0 1 0),
+ * row 3 = (t[0], 1); p is not used. miFALSE when the two rows are parallel (st still set). */
 miBoolean mi_texture_filter_transform(miMatrix st, miVector p[3], miVector t[3]);
 miBoolean mi_texture_interpolate(miState *state, miUint space, miScalar *result);
 /* Per-vertex data of the hit triangle (which: kind of data, ntex: texture space). The vectors
  * are valid only until the next mi_eval or trace call. */
 miBoolean mi_tri_vectors(miState *state, int which, int ntex, miVector **a, miVector **b,
                          miVector **c);
-/* Internal-space vectors spanning one raster pixel at the hit. */
+/* Internal-space vectors spanning one raster pixel (in raster x and y) at the hit, on the
+ * tangent plane of the geometric normal [mirage]: for an eye ray exact (the camera's pixel at the
+ * hit's depth, projected along the ray); for other rays a cone widened along the distance
+ * travelled from the eye. miFALSE (zero vectors) without a hit or a camera. */
 miBoolean mi_raster_unit(miState *state, miVector *x, miVector *y);
 
 /* ---- 8.6 Matrix and vector functions [supported] ---------------------------------------- */

@@ -283,7 +283,8 @@ TEST(Command, HelpNamesEveryOptionAndExits0) {
     for (const char* option :
          {"--help", "--version", "--parse-only", "--dump", "--check-shaders", "-L,--library-dir", "--fallback-shaders",
           "-o,--output", "--threads", "--samples", "--frame", "-v,--verbose", "--resolution", "--region",
-          "-I,--include-dir", "--max-errors", "--allow-undeclared", "--unset-flags-on"})
+          "-I,--include-dir", "--max-errors", "--allow-undeclared", "--unset-flags-on", "-T,--texture-dir",
+          "--texture-cache", "--texture-fallback", "--make-tx"})
         EXPECT_NE(r.output.find(option), std::string::npos) << option << "\n" << r.output;
     // What --samples means in each sampling mode, and the # rule of -o.
     EXPECT_NE(r.output.find("4^N samples per pixel"), std::string::npos) << r.output;
