@@ -206,7 +206,7 @@ void fill_options(OIIO::TextureOpt& opt, int channels) {
 }  // namespace
 
 bool TextureStore::lookup(const ImageTexture& t, void* thread, float u, float v, const TextureFootprint& fp,
-                          TextureFilterMode mode, float rgba[4]) const {
+                          TextureFilterMode mode, float rgba[4], float width_scale) const {
     if (mode == TextureFilterMode::automatic) mode = t.filter ? TextureFilterMode::mipmap : TextureFilterMode::bilinear;
     float raw[4] = {0, 0, 0, 1};
     switch (t.kind) {
@@ -231,7 +231,7 @@ bool TextureStore::lookup(const ImageTexture& t, void* thread, float u, float v,
                 default:
                     opt.mipmode = OIIO::TextureOpt::MipModeAniso;
                     opt.interpmode = OIIO::TextureOpt::InterpBilinear;
-                    scale = t.filter_scale;
+                    scale = width_scale > 0 ? width_scale : t.filter_scale;
                     break;
             }
             opt.swidth = opt.twidth = scale;

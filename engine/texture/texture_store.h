@@ -106,8 +106,9 @@ public:
     // Looks `t` up at mental ray (u, v) with `footprint`; writes 4 channels to `rgba` (grey
     // images replicate into R, G, B; missing alpha is 1) with the colour rule applied. False:
     // OpenImageIO failed (rgba is the fallback colour). `thread` from create_thread_data().
+    // `scale` > 0 replaces the texture's `filter` scale for MIP-mapped lookups.
     bool lookup(const ImageTexture& t, void* thread, float u, float v, const TextureFootprint& footprint,
-                TextureFilterMode mode, float rgba[4]) const;
+                TextureFilterMode mode, float rgba[4], float scale = 0) const;
     // Elliptical lookup: the footprint's two vectors are the ellipse's axes in (u, v); the
     // eccentricity is limited to `max_eccentricity` (the minor axis grows); `bilinear` false
     // picks the closest texel within a level.

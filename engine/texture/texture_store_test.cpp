@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -305,4 +307,42 @@ TEST(TextureSearch, Order) {
     ::unsetenv("MI_TEXTURE_PATH");
     EXPECT_EQ(tx_path_for("/a/b.png"), "/a/b.tx");
     EXPECT_EQ(tx_path_for("/a/b.tx"), "/a/b.tx");
+}
+
+// The cost of a lookup (printed, not asserted; run with --gtest_also_run_disabled_tests):
+// 1M lookups on a 1024 x 1024 float RGBA .tx, scattered coordinates, one thread.
+TEST(TextureStore, DISABLED_LookupCost) {
+    Fixture f;
+    const fs::path dir = temp_dir("cost");
+    {
+        OIIO::ImageBuf buf(OIIO::ImageSpec(1024, 1024, 4, OIIO::TypeDesc::FLOAT));
+        const float a[4] = {0, 0, 0, 1}, b[4] = {1, 1, 1, 1};
+        OIIO::ImageBufAlgo::checker(buf, 16, 16, 1, a, b);
+        ASSERT_TRUE(buf.write((dir / "big.exr").string()));
+        std::string error;
+        ASSERT_TRUE(make_tx((dir / "big.exr").string(), (dir / "big.tx").string(), error)) << error;
+    }
+    TextureStore store(f.settings, f.diags);
+    Texture t = file_texture("big.tx");
+    const ImageTexture* img = store.prepare(t, dir.string());
+    ASSERT_TRUE(img);
+    void* th = store.create_thread_data();
+    const int n = 1000000;
+    for (auto [mode, name] : {std::pair{TextureFilterMode::closest, "closest"}, {TextureFilterMode::bilinear, "bilinear"},
+                              {TextureFilterMode::mipmap, "MIP-mapped (footprint 2 x 1 texels)"}}) {
+        float sum = 0, rgba[4];
+        const TextureFootprint fp{2.0f / 1024, 0, 0, 1.0f / 1024};
+        const auto start = std::chrono::steady_clock::now();
+        uint32_t h = 12345;
+        for (int i = 0; i < n; ++i) {
+            h = h * 1664525u + 1013904223u;
+            const float u = float(h >> 8) / 16777216.0f;
+            h = h * 1664525u + 1013904223u;
+            const float v = float(h >> 8) / 16777216.0f;
+            store.lookup(*img, th, u, v, fp, mode, rgba);
+            sum += rgba[0];
+        }
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::printf("%s: %.0f ns per lookup (checksum %.1f)\n", name, s / n * 1e9, double(sum));
+    }
 }

@@ -39,7 +39,7 @@
 /* Major version of the shader ABI; see the policy above. */
 #define MI_ABI_VERSION_MAJOR 1
 /* Minor version of the shader ABI; see the policy above. */
-#define MI_ABI_VERSION_MINOR 1
+#define MI_ABI_VERSION_MINOR 2
 
 /* Packs a (major, minor) pair into one int: major * 1000 + minor. Minor stays below 1000. */
 #define MI_ABI_VERSION_ENCODE(major, minor) ((major) * 1000 + (minor))

@@ -739,6 +739,15 @@ int mi_global_lights_info(miTag **lights);
 miBoolean mi_lookup_color_texture(miColor *result, miState *state, miTag tex, miVector *coord);
 miBoolean mi_lookup_scalar_texture(miScalar *result, miState *state, miTag tex, miVector *coord);
 miBoolean mi_lookup_vector_texture(miVector *result, miState *state, miTag tex, miVector *coord);
+/* mental ray 3.11's variants with a filter width (since ABI 1.2) [assumed meaning]: for an
+ * image, filter > 0 MIP-maps with the footprint times filter whatever the texture's `filter`
+ * flag says; filter <= 0 reads the finest level bilinearly. Shader textures: as above. */
+miBoolean mi_lookup_color_texture_x(miColor *result, miState *state, miTag tex, miVector *coord,
+                                    miScalar filter);
+miBoolean mi_lookup_scalar_texture_x(miScalar *result, miState *state, miTag tex, miVector *coord,
+                                     miScalar filter);
+miBoolean mi_lookup_vector_texture_x(miVector *result, miState *state, miTag tex, miVector *coord,
+                                     miScalar filter);
 /* Resolution and parameter block of a texture (any output may be NULL): an image's width and
  * height in texels (finest level) and NULL; a shader texture's 0 x 0 and its parameters. */
 void mi_texture_info(miTag tex, int *xres, int *yres, void **paras);

@@ -107,9 +107,18 @@ TEST(TextureMipmap, ReducesAliasingOnARecedingCheckerboard) {
         ASSERT_TRUE(OIIO::ImageBufAlgo::checker(chk, 8, 8, 1, black, white));
         ASSERT_TRUE(chk.write((dir / "checker.exr").string()));
     }
-    // filter: the texture says `filter`; elliptical: looked up by mib_texture_filter_lookup.
-    auto scene = [&](bool filter, bool elliptical = false) {
-        return std::string("link \"base.so\"\n$include <base.mi>\n"
+    // filter: the texture says `filter`; elliptical: looked up by mib_texture_filter_lookup;
+    // x_width >= 0: looked up by mi_lookup_color_texture_x with that filter width.
+    auto scene = [&](bool filter, bool elliptical = false, double x_width = -1) {
+        std::string look = elliptical ? "shader \"look\" \"mib_texture_filter_lookup\" (\"tex\" \"img\", \"coord\" = \"uv\", "
+                                        "\"bilinear\" on)\n"
+                                      : "shader \"look\" \"mib_texture_lookup2\" (\"tex\" \"img\", \"factor\" 1)\n";
+        if (x_width >= 0)
+            look = "shader \"look\" \"texture_x_lookup\" (\"tex\" \"img\", \"filter\" " + std::to_string(x_width) + ")\n";
+        return std::string("link \"footprint_probe.so\"\n"
+                           "declare shader color \"texture_x_lookup\" (color texture \"tex\", scalar \"filter\") "
+                           "version 1 apply texture, material end declare\n"
+                           "link \"base.so\"\n$include <base.mi>\n"
                            "options \"opt\" samples 0 0 shadow off end options\n"
                            "camera \"cam\" resolution 96 64 aperture 2 focal 1 aspect 1.5 end camera\n"
                            "instance \"cam_i\" \"cam\" end instance\n"
@@ -118,10 +127,7 @@ TEST(TextureMipmap, ReducesAliasingOnARecedingCheckerboard) {
                            "instance \"sun_i\" \"sun\" end instance\n") +
                (filter ? "filter " : "") +
                "color texture \"img\" \"checker.exr\"\n"
-               "shader \"uv\" \"mib_texture_vector\" (\"select\" 0)\n" +
-               (elliptical ? "shader \"look\" \"mib_texture_filter_lookup\" (\"tex\" \"img\", \"coord\" = \"uv\", "
-                             "\"bilinear\" on)\n"
-                           : "shader \"look\" \"mib_texture_lookup2\" (\"tex\" \"img\", \"factor\" 1)\n") +
+               "shader \"uv\" \"mib_texture_vector\" (\"select\" 0)\n" + look +
                "material \"m\" \"mib_illum_lambert\" (\"ambience\" 0 0 0, \"diffuse\" = \"look\", \"lights\" "
                "[\"sun_i\"]) end material\n"
                "object \"floor\" visible on shadow on trace on\n  group\n"
@@ -135,9 +141,11 @@ TEST(TextureMipmap, ReducesAliasingOnARecedingCheckerboard) {
     write_text((dir / "plain.mi").string(), scene(false));
     write_text((dir / "filtered.mi").string(), scene(true));
     write_text((dir / "elliptical.mi").string(), scene(false, true));
+    write_text((dir / "x0.mi").string(), scene(false, false, 0));
+    write_text((dir / "x1.mi").string(), scene(false, false, 1));
     auto render = [&](const std::string& mi, const std::string& out, int level) {
-        const auto r = run_mirage({(dir / mi).string(), "--samples", std::to_string(level), std::to_string(level), "-o",
-                                   (dir / out).string()});
+        const auto r = run_mirage({(dir / mi).string(), "-L", MIRAGE_TEXTURE_SHADER_DIR, "--samples", std::to_string(level),
+                                   std::to_string(level), "-o", (dir / out).string()});
         EXPECT_EQ(r.exit_code, 0) << r.output;
         return read(dir / out);
     };
@@ -155,9 +163,16 @@ TEST(TextureMipmap, ReducesAliasingOnARecedingCheckerboard) {
     EXPECT_GT(c_point.rms_error, 0.05);  // the unfiltered render does alias
     EXPECT_LT(c_mip.rms_error, 0.6 * c_point.rms_error);
     EXPECT_LT(c_ell.rms_error, 0.6 * c_point.rms_error);
+    // mi_lookup_color_texture_x on the texture without `filter`: width 1 MIP-maps exactly as
+    // the `filter` texture does; width 0 is the unfiltered lookup.
+    OIIO::ImageBuf x0 = render("x0.mi", "x0.exr", 0), x1 = render("x1.mi", "x1.exr", 0);
+    EXPECT_EQ(OIIO::ImageBufAlgo::compare(x1, mip, 0.0f, 0.0f).maxerror, 0.0);
+    EXPECT_EQ(OIIO::ImageBufAlgo::compare(x0, point, 0.0f, 0.0f).maxerror, 0.0);
     // The same picture for any thread count (OpenImageIO's lookups are pure functions).
-    const auto one = run_mirage({(dir / "filtered.mi").string(), "--threads", "1", "-o", (dir / "t1.exr").string()});
-    const auto two = run_mirage({(dir / "filtered.mi").string(), "--threads", "2", "-o", (dir / "t2.exr").string()});
+    const auto one = run_mirage({(dir / "filtered.mi").string(), "-L", MIRAGE_TEXTURE_SHADER_DIR, "--threads", "1", "-o",
+                                 (dir / "t1.exr").string()});
+    const auto two = run_mirage({(dir / "filtered.mi").string(), "-L", MIRAGE_TEXTURE_SHADER_DIR, "--threads", "2", "-o",
+                                 (dir / "t2.exr").string()});
     ASSERT_EQ(one.exit_code, 0) << one.output;
     ASSERT_EQ(two.exit_code, 0) << two.output;
     const auto same = OIIO::ImageBufAlgo::compare(read(dir / "t1.exr"), read(dir / "t2.exr"), 0.0f, 0.0f);

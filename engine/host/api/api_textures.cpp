@@ -95,7 +95,7 @@ bool raster_unit(const ShaderRuntime& rt, const miState* state, miVector& dx, mi
     const double dl = len3(d);
     if (dl <= 0) return false;
     d = scale3(d, 1 / dl);
-    const bool primary = !state->parent || state->parent->type == miRAY_EYE ? state->type == miRAY_EYE : false;
+    const bool primary = state->type == miRAY_EYE;  // lens shaders' eye rays too
     if (!cam.orthographic) {
         double depth;
         if (primary) {
@@ -195,15 +195,22 @@ TextureFootprint footprint(const ShaderRuntime& rt, const miState* state, const 
 }
 
 // An image lookup into `rgba`. False: the texture could not be read.
-bool image_lookup(miState* state, const ShaderRuntime& rt, const ImageTexture& img, const miVector& c, float rgba[4]) {
+// `filter` < 0: the texture's own `filter` flag and scale; 0: unfiltered; > 0: MIP-mapped with
+// the footprint times `filter` (the _x variants).
+bool image_lookup(miState* state, const ShaderRuntime& rt, const ImageTexture& img, const miVector& c, float rgba[4],
+                  float filter) {
     TextureStore* store = rt.textures();
     if (!store) return false;
-    const bool filtered = img.filter && img.kind == ImageTexture::Kind::file;
+    const bool mip = filter < 0 ? img.filter : filter > 0;
+    const bool filtered = mip && img.kind == ImageTexture::Kind::file;
     const TextureFootprint fp = filtered ? footprint(rt, state, c) : TextureFootprint{};
-    return store->lookup(img, texture_thread(state, *store), c.x, c.y, fp, TextureFilterMode::automatic, rgba);
+    const TextureFilterMode mode = filter < 0 ? TextureFilterMode::automatic
+                                   : mip      ? TextureFilterMode::mipmap
+                                              : TextureFilterMode::bilinear;
+    return store->lookup(img, texture_thread(state, *store), c.x, c.y, fp, mode, rgba, filter > 0 ? filter : 0);
 }
 
-miBoolean lookup(void* result, size_t size, int kind, miState* state, miTag tex, miVector* coord) {
+miBoolean lookup(void* result, size_t size, int kind, miState* state, miTag tex, miVector* coord, float filter = -1) {
     const ShaderRuntime* rt = runtime_of(state);
     alignas(16) unsigned char buffer[64] = {};
     if (rt) {
@@ -215,7 +222,7 @@ miBoolean lookup(void* result, size_t size, int kind, miState* state, miTag tex,
             }
             float rgba[4];
             const miVector c = coord ? *coord : state->tex;
-            const bool ok = image_lookup(state, *rt, *t->image, c, rgba);
+            const bool ok = image_lookup(state, *rt, *t->image, c, rgba, filter);
             // Colour: RGBA. Scalar: the first channel (R, or the grey). Vector: R G B.
             if (kind == 0) std::memcpy(result, rgba, sizeof(miColor));
             else if (kind == 1) *static_cast<miScalar*>(result) = rgba[0];
@@ -254,6 +261,16 @@ miBoolean mi_lookup_scalar_texture(miScalar* result, miState* state, miTag tex, 
 }
 miBoolean mi_lookup_vector_texture(miVector* result, miState* state, miTag tex, miVector* coord) {
     return lookup(result, sizeof *result, 2, state, tex, coord);
+}
+
+miBoolean mi_lookup_color_texture_x(miColor* result, miState* state, miTag tex, miVector* coord, miScalar filter) {
+    return lookup(result, sizeof *result, 0, state, tex, coord, filter > 0 ? filter : 0);
+}
+miBoolean mi_lookup_scalar_texture_x(miScalar* result, miState* state, miTag tex, miVector* coord, miScalar filter) {
+    return lookup(result, sizeof *result, 1, state, tex, coord, filter > 0 ? filter : 0);
+}
+miBoolean mi_lookup_vector_texture_x(miVector* result, miState* state, miTag tex, miVector* coord, miScalar filter) {
+    return lookup(result, sizeof *result, 2, state, tex, coord, filter > 0 ? filter : 0);
 }
 
 // Image textures: their width and height in texels (the file's finest level; inline: as
