@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> include_dirs;
     std::vector<std::string> texture_dirs;
     double texture_cache_mb = 256;
-    bool texture_fallback = false, make_tx = false;
+    bool texture_fallback = false, make_tx = false, texture_stats = false;
     std::vector<std::string> files;
     app.add_flag("--parse-only", parse_only, "Read the files and report diagnostics; exit 0 if there are no errors");
     app.add_flag("--dump", dump, "Print the scene database in a stable text form (and each render job's placements)");
@@ -122,6 +122,9 @@ int main(int argc, char** argv) {
     app.add_flag("--make-tx", make_tx,
                  "Before rendering, convert texture files that are untiled or have no MIP levels into tiled, "
                  "MIP-mapped <name>.tx files beside them (reused while newer than the source)");
+    app.add_flag("--texture-stats", texture_stats,
+                 "After the render summary (-v 4), print OpenImageIO's texture statistics (files, tiles, cache "
+                 "hits, I/O)");
     app.add_option("-o,--output", output,
                    "Write the first colour output to FILE (format from its extension). A run of # becomes the "
                    "frame number, zero-padded (out.####.exr); without #, a scene with several render jobs "
@@ -268,6 +271,7 @@ int main(int argc, char** argv) {
             rj.textures.cache_mb = texture_cache_mb;
             rj.textures.fallback = texture_fallback;
             rj.textures.make_tx = make_tx;
+            rj.textures.print_stats = texture_stats;
             if (!samples.empty()) {
                 rj.samples_min = samples.front();
                 rj.samples_max = samples.back();

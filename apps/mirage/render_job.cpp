@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <unistd.h>
 #include <iostream>
+#include <sstream>
 #include <sys/resource.h>
 #include <thread>
 
@@ -151,6 +152,10 @@ void print_summary(const FrameImage& image, const Renderer& renderer, const Embr
                   format_bytes(double(frame_buffer_bytes(image))).c_str());
     out += line;
     if (textures.stats().textures > 0) out += "mirage:   textures  " + textures.summary() + "\n";
+    if (textures.settings().print_stats && textures.stats().files > 0) {
+        std::istringstream lines(textures.detailed_stats());
+        for (std::string l; std::getline(lines, l);) out += "mirage:   texture stats: " + l + "\n";
+    }
     std::cerr << out;
 }
 

@@ -298,6 +298,8 @@ TextureStats TextureStore::stats() const {
     return s;
 }
 
+std::string TextureStore::detailed_stats() const { return ts_of(system_)->getstats(2, true); }
+
 std::string TextureStore::summary() const {
     const TextureStats s = stats();
     char line[256];

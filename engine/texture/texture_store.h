@@ -45,6 +45,7 @@ struct TextureSettings {
     double cache_mb = 256;          // --texture-cache MB: the TextureSystem's tile cache
     bool fallback = false;          // --texture-fallback
     bool make_tx = false;           // --make-tx: convert untiled or un-MIP-mapped files first
+    bool print_stats = false;       // --texture-stats: OpenImageIO's report after the summary
     TextureLog log;                 // empty: messages go to stderr
 };
 
@@ -118,6 +119,8 @@ public:
     TextureStats stats() const;
     // The summary line's text: "3 textures (2 files, 1 inline), cache 12.0 MB of 256 MB, ..."
     std::string summary() const;
+    // OpenImageIO's own statistics report (several lines), for --texture-stats.
+    std::string detailed_stats() const;
     const TextureSettings& settings() const { return settings_; }
 
 private:

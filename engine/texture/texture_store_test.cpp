@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -204,6 +205,32 @@ TEST(TextureStore, FileTexelsOriginWrapAndFilters) {
     ASSERT_TRUE(store.lookup(*img, th, 0.125f, 0.25f, {}, TextureFilterMode::mipmap, rgba));
     EXPECT_NEAR(rgba[0], 0.0f, kEps);
     EXPECT_NEAR(rgba[1], 1.0f, kEps);
+}
+
+// `filter SCALE` widens the footprint: on a checker, a wider footprint reads a coarser level,
+// closer to the mean 0.5 (one texel wide at scale 1, four at scale 4).
+TEST(TextureStore, FilterScaleWidensTheFootprint) {
+    Fixture f;
+    const fs::path dir = temp_dir("scale");
+    {
+        OIIO::ImageBuf buf(OIIO::ImageSpec(64, 64, 1, OIIO::TypeDesc::FLOAT));
+        const float a[1] = {0}, b[1] = {1};
+        ASSERT_TRUE(OIIO::ImageBufAlgo::checker(buf, 2, 2, 1, a, b));
+        ASSERT_TRUE(buf.write((dir / "chk.exr").string()));
+    }
+    TextureStore store(f.settings, f.diags);
+    Texture one = file_texture("chk.exr", true), four = file_texture("chk.exr", true);
+    four.filter_scale = 4.0;
+    const ImageTexture* a = store.prepare(one, dir.string());
+    const ImageTexture* b = store.prepare(four, dir.string());
+    ASSERT_TRUE(a && b);
+    EXPECT_FLOAT_EQ(b->filter_scale, 4.0f);
+    void* th = store.create_thread_data();
+    const TextureFootprint texel{1.0f / 64, 0, 0, 1.0f / 64};
+    float ra[4], rb[4];
+    ASSERT_TRUE(store.lookup(*a, th, 0.5f / 64, 0.5f / 64, texel, TextureFilterMode::automatic, ra));
+    ASSERT_TRUE(store.lookup(*b, th, 0.5f / 64, 0.5f / 64, texel, TextureFilterMode::automatic, rb));
+    EXPECT_LT(std::fabs(rb[0] - 0.5f), std::fabs(ra[0] - 0.5f)) << ra[0] << " " << rb[0];
 }
 
 TEST(TextureStore, EightBitFileIsLinearised) {

@@ -284,7 +284,7 @@ TEST(Command, HelpNamesEveryOptionAndExits0) {
          {"--help", "--version", "--parse-only", "--dump", "--check-shaders", "-L,--library-dir", "--fallback-shaders",
           "-o,--output", "--threads", "--samples", "--frame", "-v,--verbose", "--resolution", "--region",
           "-I,--include-dir", "--max-errors", "--allow-undeclared", "--unset-flags-on", "-T,--texture-dir",
-          "--texture-cache", "--texture-fallback", "--make-tx"})
+          "--texture-cache", "--texture-fallback", "--make-tx", "--texture-stats"})
         EXPECT_NE(r.output.find(option), std::string::npos) << option << "\n" << r.output;
     // What --samples means in each sampling mode, and the # rule of -o.
     EXPECT_NE(r.output.find("4^N samples per pixel"), std::string::npos) << r.output;

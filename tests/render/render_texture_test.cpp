@@ -212,7 +212,8 @@ TEST(TextureFiles, FallbackRendersTheStandInAndWarns) {
 }
 
 // Found through -T; --make-tx writes a tiled MIP-mapped .tx beside the file; the summary counts
-// it; the colour decision is logged once per texture at -v 5.
+// it and shows --texture-cache; --texture-stats adds OpenImageIO's report; the colour decision
+// is logged once per texture at -v 5.
 TEST(TextureFiles, MakeTxAndSummary) {
     const fs::path dir = temp_dir("maketx");
     fs::create_directories(dir / "maps");
@@ -228,11 +229,14 @@ TEST(TextureFiles, MakeTxAndSummary) {
     EXPECT_NE(plain.output.find("is untiled and without MIP levels; --make-tx would make a tiled, MIP-mapped"),
               std::string::npos)
         << plain.output;
-    auto made = run_mirage({(dir / "scene.mi").string(), "-T", (dir / "maps").string(), "--make-tx", "-v", "5", "-o",
-                            (dir / "b.exr").string()});
+    auto made = run_mirage({(dir / "scene.mi").string(), "-T", (dir / "maps").string(), "--make-tx", "-v", "5",
+                            "--texture-cache", "64", "--texture-stats", "-o", (dir / "b.exr").string()});
     ASSERT_EQ(made.exit_code, 0) << made.output;
     EXPECT_TRUE(fs::exists(dir / "maps" / "grey.tx"));
     EXPECT_NE(made.output.find("1 file, 0 inline, 0 fallback; 1 converted"), std::string::npos) << made.output;
+    EXPECT_NE(made.output.find(" of 64 MB, "), std::string::npos) << made.output;  // --texture-cache
+    EXPECT_NE(made.output.find("mirage:   texture stats: "), std::string::npos) << made.output;
+    EXPECT_NE(made.output.find("grey.tx"), std::string::npos) << made.output;  // the file read
     const std::string decision = "colour: 8-bit sRGB-encoded, linearised after the lookup";
     const size_t first = made.output.find(decision);
     EXPECT_NE(first, std::string::npos) << made.output;
