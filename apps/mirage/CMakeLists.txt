@@ -5,3 +5,5 @@ mirage_shader_host(mirage)
 mirage_target_warnings(mirage)
 # mirage's own include folder (base.mi and friends) sits next to the binary: <bin>/../share/mirage/include.
 target_compile_definitions(mirage PRIVATE MIRAGE_SHARE_RELATIVE="../share/mirage")
+# Installed as <prefix>/bin/mirage; the relative layout above is what makes a moved prefix work.
+install(TARGETS mirage EXPORT mirageTargets RUNTIME DESTINATION bin)
