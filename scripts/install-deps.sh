@@ -8,7 +8,7 @@ set -euo pipefail
 
 PACKAGES=(
   # toolchain
-  cmake ninja-build g++ clang libclang-rt-14-dev pkg-config git
+  cmake ninja-build make g++ clang libclang-rt-14-dev pkg-config git
   # rendering libraries
   libembree-dev libopenimageio-dev openimageio-tools libopencolorio-dev libosd-dev libtbb-dev
   # command line, tests and benchmarks
