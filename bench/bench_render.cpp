@@ -48,6 +48,11 @@ namespace {
 
 using namespace mirage;
 
+// Lets the previous phase's oneTBB workers go to sleep before the next timed phase: a worker
+// spins for a while after its arena's work ends, and on two cores that spinning takes a
+// core from whatever is timed next.
+void settle() { std::this_thread::sleep_for(std::chrono::milliseconds(50)); }
+
 struct BenchOptions {
     std::string scene;
     std::vector<std::string> library_dirs;
@@ -190,12 +195,14 @@ bool run_bench(const Database& db, const FlatScene& flat, ShaderLibraries& libra
     std::vector<double> render_walls, pair_wall_shares[2], pair_cpu_shares[2];
     bench::ReplayResult last_replay;
     for (int run = 0; run < o.runs && ok; ++run) {
+        settle();
         ok = render_once(job, nullptr, image, t, stats) && ok;
         render_walls.push_back(t.wall);
         best_render.wall = std::min(best_render.wall, t.wall);
         best_render.cpu = std::min(best_render.cpu, t.cpu);
         if (!o.replay) continue;
         for (int m = 0; m < 2; ++m) {
+            settle();
             last_replay = bench::replay_rays(scene.scene(), rays, threads, tasks, kModes[m]);
             pair_wall_shares[m].push_back(last_replay.wall_seconds / t.wall);
             pair_cpu_shares[m].push_back(last_replay.cpu_seconds / t.cpu);
@@ -203,6 +210,7 @@ bool run_bench(const Database& db, const FlatScene& flat, ShaderLibraries& libra
             best_replay[m].cpu = std::min(best_replay[m].cpu, last_replay.cpu_seconds);
             for (int k = 0; k < kKinds; ++k) {
                 if (by_kind[k].empty()) continue;
+                settle();
                 const bench::ReplayResult kr = bench::replay_rays(scene.scene(), by_kind[k], threads, tasks, kModes[m]);
                 best_kind[m][k] = std::min(best_kind[m][k], kr.wall_seconds);
             }
