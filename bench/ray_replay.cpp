@@ -11,6 +11,7 @@
 #include <oneapi/tbb/task_arena.h>
 
 #include "engine/render/embree_scene.h"
+#include "engine/render/ray_packet.h"
 
 namespace mirage::bench {
 
@@ -57,20 +58,7 @@ uint64_t replay_chunk(RTCScene scene, const RayRecord* begin, const RayRecord* e
             for (int i = 0; i < 16; ++i) {
                 const RayRecord& q = r[i < n ? i : 0];
                 valid[i] = i < n ? -1 : 0;
-                p.ray.org_x[i] = q.org[0];
-                p.ray.org_y[i] = q.org[1];
-                p.ray.org_z[i] = q.org[2];
-                p.ray.dir_x[i] = q.dir[0];
-                p.ray.dir_y[i] = q.dir[1];
-                p.ray.dir_z[i] = q.dir[2];
-                p.ray.tnear[i] = q.tnear;
-                p.ray.tfar[i] = q.tfar;
-                p.ray.time[i] = 0;
-                p.ray.mask[i] = q.mask;
-                p.ray.id[i] = 0;
-                p.ray.flags[i] = 0;
-                p.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-                p.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+                set_packet_lane(p, i, q.org, q.dir, q.tnear, q.tfar, q.mask);
             }
             RTCIntersectContext pctx;
             rtcInitIntersectContext(&pctx);

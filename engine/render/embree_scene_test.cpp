@@ -1,4 +1,5 @@
 #include "engine/render/embree_scene.h"
+#include "engine/render/ray_packet.h"
 
 #include <gtest/gtest.h>
 
@@ -701,20 +702,9 @@ TEST(EmbreeScene, PacketLanesAnswerAsSingleRays) {
             const float ox = float(n) / 2, oy = float(n) / 2, oz = 20;
             one[i] = Scene::ray(ox, oy, oz, tx - ox, ty - oy, -oz, kMaskEye);
             valid[i] = (packet + i) % 7 == 0 ? 0 : -1;
-            p.ray.org_x[i] = one[i].ray.org_x;
-            p.ray.org_y[i] = one[i].ray.org_y;
-            p.ray.org_z[i] = one[i].ray.org_z;
-            p.ray.dir_x[i] = one[i].ray.dir_x;
-            p.ray.dir_y[i] = one[i].ray.dir_y;
-            p.ray.dir_z[i] = one[i].ray.dir_z;
-            p.ray.tnear[i] = 0;
-            p.ray.tfar[i] = one[i].ray.tfar;
-            p.ray.time[i] = 0;
-            p.ray.mask[i] = kMaskEye;
-            p.ray.id[i] = 0;
-            p.ray.flags[i] = 0;
-            p.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-            p.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+            const float org[3] = {one[i].ray.org_x, one[i].ray.org_y, one[i].ray.org_z};
+            const float dir[3] = {one[i].ray.dir_x, one[i].ray.dir_y, one[i].ray.dir_z};
+            set_packet_lane(p, i, org, dir, 0, one[i].ray.tfar, kMaskEye);
         }
         rtcIntersect16(valid, s.es->scene(), &coherent, &p);
         for (int i = 0; i < 16; ++i) {

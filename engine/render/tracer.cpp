@@ -6,6 +6,7 @@
 
 #include "engine/host/state_data.h"
 #include "engine/host/thread_context.h"
+#include "engine/render/ray_packet.h"
 
 namespace mirage {
 
@@ -173,20 +174,8 @@ void Tracer::intersect_eye_packet(Worker& w, PrimaryRay* rays, int n) {
         const PrimaryRay& r = rays[i < n ? i : 0];  // unused lanes repeat a valid ray
         float tnear = 0, tfar = 0;
         eye_clip_range(camera_, r.org, r.dir, tnear, tfar);
-        p.ray.org_x[i] = r.org.x;
-        p.ray.org_y[i] = r.org.y;
-        p.ray.org_z[i] = r.org.z;
-        p.ray.dir_x[i] = r.dir.x;
-        p.ray.dir_y[i] = r.dir.y;
-        p.ray.dir_z[i] = r.dir.z;
-        p.ray.tnear[i] = tnear;
-        p.ray.tfar[i] = tfar;
-        p.ray.time[i] = 0;
-        p.ray.mask[i] = kMaskEye;
-        p.ray.id[i] = 0;
-        p.ray.flags[i] = 0;
-        p.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-        p.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+        const float org[3] = {r.org.x, r.org.y, r.org.z}, dir[3] = {r.dir.x, r.dir.y, r.dir.z};
+        set_packet_lane(p, i, org, dir, tnear, tfar, kMaskEye);
     }
     if (w.rays)
         for (int i = 0; i < n; ++i)
@@ -197,29 +186,7 @@ void Tracer::intersect_eye_packet(Worker& w, PrimaryRay* rays, int n) {
     rtcInitIntersectContext(&ictx);
     ictx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     rtcIntersect16(valid, scene_.scene(), &ictx, &p);
-    for (int i = 0; i < n; ++i) {
-        RTCRayHit& h = rays[i].hit;
-        h.ray.org_x = p.ray.org_x[i];
-        h.ray.org_y = p.ray.org_y[i];
-        h.ray.org_z = p.ray.org_z[i];
-        h.ray.dir_x = p.ray.dir_x[i];
-        h.ray.dir_y = p.ray.dir_y[i];
-        h.ray.dir_z = p.ray.dir_z[i];
-        h.ray.tnear = p.ray.tnear[i];
-        h.ray.tfar = p.ray.tfar[i];
-        h.ray.time = 0;
-        h.ray.mask = kMaskEye;
-        h.ray.id = 0;
-        h.ray.flags = 0;
-        h.hit.Ng_x = p.hit.Ng_x[i];
-        h.hit.Ng_y = p.hit.Ng_y[i];
-        h.hit.Ng_z = p.hit.Ng_z[i];
-        h.hit.u = p.hit.u[i];
-        h.hit.v = p.hit.v[i];
-        h.hit.primID = p.hit.primID[i];
-        h.hit.geomID = p.hit.geomID[i];
-        h.hit.instID[0] = p.hit.instID[0][i];
-    }
+    for (int i = 0; i < n; ++i) rays[i].hit = packet_lane(p, i);
 }
 
 miBoolean Tracer::trace_primary_hit(miColor* result, miState* s, const RTCRayHit& rh) {
