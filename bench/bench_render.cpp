@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "bench/ray_replay.h"
+#include "engine/core/install_layout.h"
 #include "engine/host/shader_library.h"
 #include "engine/host/shader_runtime.h"
 #include "engine/host/thread_context.h"
@@ -72,12 +73,6 @@ double process_cpu_seconds() {
     timespec ts{};
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
-
-std::string executable_dir() {
-    std::error_code ec;
-    auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-    return ec ? std::string(".") : p.parent_path().string();
 }
 
 struct Device {
@@ -302,7 +297,7 @@ int main(int argc, char** argv) {
     Diagnostics diags(sources);
     diags.set_stream(&std::cerr);
     ReaderOptions ro;
-    ro.builtin_include_dir = executable_dir() + "/../share/mirage/include";
+    ro.builtin_include_dir = builtin_include_dir();
     ShaderLibraries libraries;
     bool done = false, ok = false;
     ro.on_render = [&](const RenderJob& job, Database& db) {

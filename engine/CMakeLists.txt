@@ -1,7 +1,8 @@
 # engine/: the scene database, and (in later stages) the plugin host and the renderer.
 
 # core: locations, diagnostics and matrix math, shared by every part of mirage.
-add_library(mirage_core STATIC core/source.cpp core/diagnostics.cpp core/matrix.cpp core/bulk_vector.cpp core/sobol.cpp)
+add_library(mirage_core STATIC core/source.cpp core/diagnostics.cpp core/matrix.cpp core/bulk_vector.cpp core/sobol.cpp
+  core/install_layout.cpp)
 add_library(mirage::core ALIAS mirage_core)
 target_include_directories(mirage_core PUBLIC ${PROJECT_SOURCE_DIR})
 mirage_target_warnings(mirage_core)

@@ -3,7 +3,5 @@ target_link_libraries(mirage PRIVATE mirage::parser mirage::host mirage::render 
 # Shader plugins resolve their mi_* calls against this executable: export exactly those.
 mirage_shader_host(mirage)
 mirage_target_warnings(mirage)
-# mirage's own include folder (base.mi and friends) sits next to the binary: <bin>/../share/mirage/include.
-target_compile_definitions(mirage PRIVATE MIRAGE_SHARE_RELATIVE="../share/mirage")
 # Installed as <prefix>/bin/mirage; the relative layout above is what makes a moved prefix work.
 install(TARGETS mirage EXPORT mirageTargets RUNTIME DESTINATION bin)

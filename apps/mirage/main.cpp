@@ -27,6 +27,7 @@
 #include <unistd.h>
 
 #include "engine/build_info.h"
+#include "engine/core/install_layout.h"
 #include "engine/host/host_log.h"
 #include "engine/host/render_control.h"
 #include "engine/host/shader_runtime.h"
@@ -54,12 +55,6 @@ void install_interrupt_handlers() {
     sa.sa_flags = SA_RESETHAND;
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
-}
-
-std::string executable_dir() {
-    std::error_code ec;
-    auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-    return ec ? std::string(".") : p.parent_path().string();
 }
 
 }  // namespace
@@ -219,7 +214,7 @@ int main(int argc, char** argv) {
     diags.set_max_errors(max_errors);
     mirage::ReaderOptions options;
     options.include_dirs = include_dirs;
-    options.builtin_include_dir = executable_dir() + "/" MIRAGE_SHARE_RELATIVE "/include";
+    options.builtin_include_dir = mirage::builtin_include_dir();
     options.undeclared_shader_is_error = !(allow_undeclared || fallback_shaders);
     mirage::FlattenPolicy policy;
     policy.unset_flags_on = unset_flags_on;

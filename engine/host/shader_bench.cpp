@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "engine/core/diagnostics.h"
+#include "engine/core/install_layout.h"
 #include "engine/core/source.h"
 #include "engine/host/host_log.h"
 #include "engine/host/shader_runtime.h"
@@ -21,12 +22,6 @@ namespace mirage {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string executable_dir() {
-    std::error_code ec;
-    fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    return ec ? std::string(".") : exe.parent_path().string();
-}
 
 // A render job for a text that has none: camera, options and a root group of the text's
 // ungrouped instances.
@@ -99,7 +94,7 @@ bool ShaderBench::load(std::string_view mi_text, std::string_view virtual_path) 
     Impl& m = *impl_;
     ReaderOptions ro;
     ro.include_dirs = m.options.include_dirs;
-    ro.builtin_include_dir = executable_dir() + "/../share/mirage/include";
+    ro.builtin_include_dir = builtin_include_dir();
     ro.undeclared_shader_is_error = !m.options.fallback_shaders;
     Reader reader(m.db, m.files, m.diags, ro);
     const std::string path(virtual_path);

@@ -1,5 +1,6 @@
 #include "shader_library.h"
 
+#include "engine/core/install_layout.h"
 #include "engine/core/search_path.h"
 
 #include <dlfcn.h>
@@ -68,12 +69,7 @@ Fn as_function(void* sym) {
 
 }  // namespace
 
-std::string SearchPath::default_shader_dir() {
-    std::error_code ec;
-    fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    if (ec || exe.empty()) return {};
-    return (exe.parent_path() / ".." / "lib" / "mirage" / "shaders").lexically_normal().string();
-}
+std::string SearchPath::default_shader_dir() { return builtin_shader_dir(); }
 
 std::vector<std::string> ShaderLibraries::candidates(const std::string& name, const SearchPath& search) {
     std::vector<std::string> out;
