@@ -119,11 +119,16 @@ SamplingSettings sampling_settings(const Options* options, const miCamera& camer
 }
 
 
+// Classic sampling's first level: level min, but 1 when max > min = 0 (see the header).
+int PixelSampler::first_level() const {
+    const SamplingSettings& st = settings_;
+    return st.level_min == 0 && st.level_max > 0 ? 1 : st.level_min;
+}
+
 int PixelSampler::first_pass() const {
     const SamplingSettings& st = settings_;
     if (st.unified) return std::min(std::max(st.count_min, 4), st.count_max);
-    const int level = st.level_min == 0 && st.level_max > 0 ? 1 : st.level_min;
-    return 1 << (2 * level);
+    return 1 << (2 * first_level());
 }
 
 // The first-pass eye rays of the pixel group holding pixel x of row y, traced in packets of 16
@@ -218,8 +223,7 @@ int PixelSampler::sample_pixel(Worker& w, int x, int y) {
     w.samples.clear();
     if (w.framebuffers) w.framebuffers->begin_pixel(w.ctx, x, y);
     if (!st.unified) {
-        int level = st.level_min;
-        if (level == 0 && st.level_max > 0) level = 1;
+        int level = first_level();
         take_samples(w, x, y, 0, first_pass());
         while (level < st.level_max) {
             miColor lo = w.samples[0].color, hi = lo;

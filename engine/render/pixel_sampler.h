@@ -70,6 +70,7 @@ public:
     const SamplingSettings& settings() const { return settings_; }
 
 private:
+    int first_level() const;  // classic: the level every pixel starts at
     int first_pass() const;  // the samples every pixel takes before refinement is decided
     void trace_ahead(Worker& w, int x, int y);
     void take_samples(Worker& w, int x, int y, int first, int count);
