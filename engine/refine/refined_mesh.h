@@ -4,6 +4,7 @@
 // Embree geometry exactly like a trilist (same attribute rules, same fill_state).
 #pragma once
 #include <cstdint>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -31,9 +32,11 @@ struct RefinedMesh {
     BulkVector<float> vertex_data;
     BulkVector<uint32_t> triangles;   // three vertex indices per triangle, counter-clockwise
                                       // seen from the side the geometric normal points to
-    // Per triangle: the material as polygons have it (an index into Object::material_names, or the
-    // label in a tagged object), or kNoMaterial for the placement's material.
+    // Per triangle: an index into material_names (the mesh's own table of material names), or
+    // the label in a tagged object, or kNoMaterial for the placement's material. Empty: every
+    // triangle takes the placement's material.
     BulkVector<uint32_t> materials;
+    std::vector<std::string> material_names;
 
     uint32_t floats_per_vertex() const {
         uint32_t n = 3u + (has_normal ? 3u : 0u) + (has_derivs ? 6u : 0u);
