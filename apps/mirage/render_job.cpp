@@ -17,6 +17,7 @@
 #include "engine/host/shader_runtime.h"
 #include "engine/host/thread_context.h"
 #include "engine/render/camera_model.h"
+#include "engine/refine/refine_scene.h"
 #include "engine/render/embree_scene.h"
 #include "engine/render/framebuffers.h"
 #include "engine/render/image.h"
@@ -207,7 +208,11 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
         log_message(LogLevel::error, "Embree could not create a device");
         return false;
     }
-    EmbreeScene scene(device.device, db, flat, diags);
+    // Free-form and subdivision surfaces to triangles, once per object (engine/refine).
+    const uint32_t errors_before = diags.error_count();
+    const RefinedScene refined = refine_scene(flat, diags);
+    if (diags.error_count() != errors_before) return false;
+    EmbreeScene scene(device.device, db, flat, diags, {}, &refined);
     if (!scene.build()) return false;
 
     if (options.resolution[0] > 0 && options.resolution[1] > 0) {

@@ -16,6 +16,9 @@ namespace mirage {
 
 struct Object;
 
+// Texture spaces a refined mesh carries at most (the shading state's tex_list holds MAX_TEX).
+inline constexpr int kMaxRefinedTextureSpaces = 64;  // shader.h MAX_TEX
+
 struct RefinedMesh {
     SourceLocation loc;               // the surface, ccmesh or group it was made from
     // A polygon group this mesh stands for (subdivided or displaced polygons): the renderer then

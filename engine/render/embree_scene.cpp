@@ -6,6 +6,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "engine/refine/refined_mesh.h"
 #include "engine/scene/triangulate.h"
 
 namespace mirage {
@@ -14,15 +15,19 @@ namespace {
 
 constexpr uint32_t kAbsent = UINT32_MAX;
 
-// One Embree triangle geometry: a polygon group (triangulated) or a trilist (as it is).
+// One Embree triangle geometry: a polygon group (triangulated), a trilist (as it is) or a
+// refined mesh (engine/refine: free-form, subdivision or displaced surfaces; read like a trilist).
 struct Geometry {
     const Group* group = nullptr;
     const TriList* trilist = nullptr;
+    const RefinedMesh* refined = nullptr;
+    std::vector<miTag> refined_materials;  // refined: its material_names as tags
     uint32_t triangles = 0;
     // Group: per triangle, three vector indices (Embree's index buffer), three vertex indices
     // (for the other references) and the polygon's material (index or label).
     std::vector<uint32_t> positions, vertices, materials;
-    // Trilist: floats per vertex, ints per triangle (4 with a label first) and attribute offsets.
+    // Trilist and refined mesh: floats per vertex, ints per triangle (4 with a label first) and
+    // attribute offsets.
     uint32_t per_vertex = 3, per_triangle = 3;
     uint32_t normal = kAbsent, deriv = kAbsent, deriv2 = kAbsent, motion = kAbsent;
     uint32_t tex_count = 0;
@@ -104,13 +109,14 @@ struct EmbreeScene::Impl {
     };
     std::vector<TopEntry> top_entries;
     EmbreeBuildPolicy policy;
+    const RefinedScene* refined = nullptr;
     size_t triangles = 0;
     // Reused while triangulating.
     GroupTriangulator triangulator;
     std::vector<GroupTriangle> group_triangles;
 
-    Impl(RTCDevice d, const Database& b, const FlatScene& s, Diagnostics& g, EmbreeBuildPolicy p)
-        : device(d), db(b), flat(s), diags(g), policy(p) {}
+    Impl(RTCDevice d, const Database& b, const FlatScene& s, Diagnostics& g, EmbreeBuildPolicy p, const RefinedScene* r)
+        : device(d), db(b), flat(s), diags(g), policy(p), refined(r) {}
 
     miTag material_tag(const std::string& name) const {
         const Element* e = db.find(name);
@@ -120,7 +126,11 @@ struct EmbreeScene::Impl {
     void warn_unsupported(const Object& o) {
         std::vector<const char*> kinds;
         bool surfaces = false, subdiv = false, cc = false;
+        // Refined objects had their free-form and subdivision surfaces made into meshes (the
+        // refinement reports its own problems).
+        const bool refined_object = refined && refined->meshes_of(o);
         for (const Group& g : o.groups) {
+            if (refined_object) break;
             surfaces |= !g.surfaces.empty();
             subdiv |= !g.subdivision_surfaces.empty();
             cc |= !g.ccmeshes.empty();
@@ -250,6 +260,33 @@ struct EmbreeScene::Impl {
         return true;
     }
 
+    // A refined mesh's layout and Embree buffers (engine/refine/refined_mesh.h); false if it has
+    // no usable triangles.
+    bool refined_buffers(Geometry& geo, const RefinedMesh& r) {
+        geo.per_vertex = r.floats_per_vertex();
+        geo.per_triangle = 3;
+        const uint32_t nv = r.vertex_count(), nt = r.triangle_count();
+        if (nv == 0 || nt == 0) return false;
+        for (size_t i = 0; i < size_t(nt) * 3; ++i)
+            if (r.triangles[i] >= nv) return false;
+        if (!r.materials.empty() && r.materials.size() != nt) return false;
+        if (r.has_normal) geo.normal = r.normal_offset();
+        if (r.has_derivs) geo.deriv = r.derivs_offset();
+        for (size_t i = 0; i < r.tex_dims.size() && geo.tex_count < MAX_TEX; ++i) {
+            geo.tex_offset[geo.tex_count] = r.tex_offset(i);
+            geo.tex_dim[geo.tex_count++] = std::min<uint32_t>(r.tex_dims[i], 3u);
+        }
+        for (const std::string& m : r.material_names) geo.refined_materials.push_back(material_tag(m));
+        geo.triangles = nt;
+        geo.index = r.triangles.data();
+        geo.index_stride = 3 * sizeof(uint32_t);
+        geo.vertex = r.vertex_data.data();
+        geo.vertex_stride = geo.per_vertex * sizeof(float);
+        geo.vertex_count = nv;
+        geo.vertex_padded = geo.per_vertex >= 4;
+        return true;
+    }
+
     // The object's triangles, built on first use; null if it has none. Its Embree scene is made
     // only when a placement instances it (instance_scene).
     ObjectScene* object_scene(const Object& o) {
@@ -258,8 +295,15 @@ struct EmbreeScene::Impl {
         warn_unsupported(o);
         auto os = std::make_unique<ObjectScene>();
         os->object = &o;
+        const std::vector<RefinedMesh>* meshes = refined ? refined->meshes_of(o) : nullptr;
+        auto replaced = [&](const Group& g) {
+            if (meshes)
+                for (const RefinedMesh& r : *meshes)
+                    if (r.replaces == &g) return true;
+            return false;
+        };
         for (const Group& g : o.groups) {
-            if (g.polygons.empty()) continue;
+            if (g.polygons.empty() || replaced(g)) continue;
             if (!group_valid(g)) {
                 diags.warning(g.loc, "bad-geometry", "object \"" + o.name + "\": a group references missing vectors; skipped");
                 continue;
@@ -274,6 +318,14 @@ struct EmbreeScene::Impl {
             geo.trilist = &t;
             if (trilist_buffers(geo, t, o)) os->geoms.push_back(std::move(geo));
         }
+        if (meshes)
+            for (const RefinedMesh& r : *meshes) {
+                Geometry geo;
+                geo.refined = &r;
+                if (refined_buffers(geo, r)) os->geoms.push_back(std::move(geo));
+                else if (r.triangle_count())
+                    diags.warning(r.loc, "bad-geometry", "object \"" + o.name + "\": a refined surface is inconsistent; skipped");
+            }
         ObjectScene* result = nullptr;
         if (!os->geoms.empty()) {
             for (const Geometry& geo : os->geoms) os->triangles += geo.triangles;
@@ -358,8 +410,8 @@ struct EmbreeScene::Impl {
 };
 
 EmbreeScene::EmbreeScene(RTCDevice device, const Database& db, const FlatScene& scene, Diagnostics& diags,
-                         EmbreeBuildPolicy policy)
-    : impl_(std::make_unique<Impl>(device, db, scene, diags, policy)) {}
+                         EmbreeBuildPolicy policy, const RefinedScene* refined)
+    : impl_(std::make_unique<Impl>(device, db, scene, diags, policy, refined)) {}
 
 EmbreeScene::~EmbreeScene() {
     if (impl_->top) rtcReleaseScene(impl_->top);
@@ -453,11 +505,11 @@ void EmbreeScene::fill_state(const RTCRayHit& rh, miState& state, HitStorage& st
             p[k] = to_v3(g.vectors[geo.positions[size_t(prim) * 3 + size_t(k)]]);
         }
     } else {
-        const TriList& tl = *geo.trilist;
-        const uint32_t* tri = tl.triangles.data() + size_t(prim) * geo.per_triangle + (geo.per_triangle - 3);
+        // Trilist or refined mesh: float vertices behind geo.vertex, indices behind geo.index.
+        const uint32_t* tri = geo.index + size_t(prim) * geo.per_triangle;
         for (int k = 0; k < 3; ++k) {
             vert[k] = tri[k];
-            tv[k] = tl.vertex_data.data() + size_t(tri[k]) * geo.per_vertex;
+            tv[k] = geo.vertex + size_t(tri[k]) * geo.per_vertex;
             p[k] = {tv[k][0], tv[k][1], tv[k][2]};
         }
     }
@@ -480,7 +532,7 @@ void EmbreeScene::fill_state(const RTCRayHit& rh, miState& state, HitStorage& st
     if (geo.group && geo.group->layout.normal) {
         n = mul(group_slot(1), inst.normal_m);
         have_n = true;
-    } else if (geo.trilist && geo.normal != kAbsent) {
+    } else if (!geo.group && geo.normal != kAbsent) {
         n = mul(tri_floats(geo.normal, 3), inst.normal_m);
         have_n = true;
     }
@@ -508,7 +560,15 @@ void EmbreeScene::fill_state(const RTCRayHit& rh, miState& state, HitStorage& st
     if (geo.group) pm = geo.materials[prim];
     else if (geo.per_triangle == 4) pm = geo.trilist->triangles[size_t(prim) * 4];
     miTag material = inst.material;
-    if (pm != kNoMaterial) {
+    if (geo.refined) {
+        // A refined mesh names its materials itself (labels in a tagged object).
+        if (!geo.refined->materials.empty()) pm = geo.refined->materials[prim];
+        if (pm != kNoMaterial && os.object->tagged) {
+            if (pm < inst.label_materials.size() && inst.label_materials[pm]) material = inst.label_materials[pm];
+        } else if (pm < geo.refined_materials.size() && geo.refined_materials[pm]) {
+            material = geo.refined_materials[pm];
+        }
+    } else if (pm != kNoMaterial) {
         if (os.object->tagged) {
             if (pm < inst.label_materials.size() && inst.label_materials[pm]) material = inst.label_materials[pm];
         } else if (pm < os.material_tags.size() && os.material_tags[pm]) {
@@ -559,7 +619,7 @@ void EmbreeScene::fill_state(const RTCRayHit& rh, miState& state, HitStorage& st
         const VertexLayout& L = geo.group->layout;
         const uint32_t slot = 1u + L.normal + L.deriv + L.tex * (L.tex_bump ? 3u : 1u);
         state.motion = to_mi(mul(group_slot(slot), inst.l2w));
-    } else if (geo.trilist && geo.motion != kAbsent) {
+    } else if (!geo.group && geo.motion != kAbsent) {
         state.motion = to_mi(mul(tri_floats(geo.motion, 3), inst.l2w));
     }
     if (num_textures) *num_textures = textures;
@@ -582,11 +642,10 @@ bool EmbreeScene::triangle_texture(const void* pri, int pri_idx, int space, miVe
         }
         return true;
     }
-    if (!geo.trilist || uint32_t(space) >= geo.tex_count) return false;
-    const TriList& tl = *geo.trilist;
-    const uint32_t* tri = tl.triangles.data() + prim * geo.per_triangle + (geo.per_triangle - 3);
+    if (uint32_t(space) >= geo.tex_count) return false;
+    const uint32_t* tri = geo.index + prim * geo.per_triangle;
     for (int k = 0; k < 3; ++k) {
-        const float* tv = tl.vertex_data.data() + size_t(tri[k]) * geo.per_vertex;
+        const float* tv = geo.vertex + size_t(tri[k]) * geo.per_vertex;
         pos[k] = {tv[0], tv[1], tv[2]};
         float t[3] = {0, 0, 0};
         for (uint32_t d = 0; d < geo.tex_dim[space] && d < 3; ++d) t[d] = tv[geo.tex_offset[space] + d];

@@ -24,6 +24,8 @@
 
 namespace mirage {
 
+struct RefinedScene;
+
 // Ray-kind bits of the Embree geometry mask.
 enum RayMask : unsigned {
     kMaskEye = 1u << 0,
@@ -54,14 +56,16 @@ class EmbreeScene {
 public:
     // Materials are looked up by name in `db`. The database and the flat scene must outlive this
     // object unchanged: their vector tables and trilists are shared with Embree, not copied.
+    // `refined` (may be null) holds the tessellated free-form, subdivision and displaced surfaces
+    // of the job (engine/refine); it must outlive this object unchanged, like the database.
     EmbreeScene(RTCDevice device, const Database& db, const FlatScene& scene, Diagnostics& diags,
-                EmbreeBuildPolicy policy = {});
+                EmbreeBuildPolicy policy = {}, const RefinedScene* refined = nullptr);
     ~EmbreeScene();
     EmbreeScene(const EmbreeScene&) = delete;
     EmbreeScene& operator=(const EmbreeScene&) = delete;
 
-    // Builds every object and instance; false (with diagnostics) on an error. Objects without
-    // polygon geometry (free-form, subdivision) are skipped with a warning until they are supported.
+    // Builds every object and instance; false (with diagnostics) on an error. Free-form and
+    // subdivision surfaces are rendered from `refined`; without it they are skipped with a warning.
     bool build();
     RTCScene scene() const;
 

@@ -10,6 +10,7 @@
 #include <random>
 #include <sstream>
 
+#include "engine/refine/refine_scene.h"
 #include "parser/reader.h"
 
 namespace mirage {
@@ -23,6 +24,7 @@ struct Scene {
     Database db;
     FlatScene flat;
     RTCDevice device = nullptr;
+    RefinedScene refined;
     std::unique_ptr<EmbreeScene> es;
     bool ok = false;
 
@@ -38,8 +40,9 @@ struct Scene {
                                  "render \"root\" \"cam_i\" \"opt\"\n";
         if (!reader.read_string("test.mi", text) || db.jobs.empty()) return;
         if (!flatten(db, db.jobs.front(), FlattenPolicy{}, diags, flat)) return;
+        refined = refine_scene(flat, diags);
         device = rtcNewDevice(nullptr);
-        es = std::make_unique<EmbreeScene>(device, db, flat, diags, policy);
+        es = std::make_unique<EmbreeScene>(device, db, flat, diags, policy, &refined);
         ok = es->build();
     }
     ~Scene() {
@@ -738,6 +741,63 @@ TEST(EmbreeScene, PacketLanesAnswerAsSingleRays) {
 // The placed-once grid both flattened (world-space triangles) and behind an Embree instance.
 INSTANTIATE_TEST_SUITE_P(EmbreeScene, WatertightPolicies, ::testing::Values(true, false),
                          [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "Flattened" : "Instanced"; });
+
+}  // namespace
+}  // namespace mirage
+
+namespace mirage {
+namespace {
+
+// A ccmesh cube refined by OpenSubdiv (engine/refine/subdiv) reaches Embree: the refined
+// triangles, their limit normals and texture coordinates in the state, and no ray from inside
+// the closed limit surface slips out through a shared edge or vertex.
+TEST(EmbreeScene, RefinedSubdivisionSurfaceIsClosedAndShaded) {
+    const std::string body = R"(
+material "m" "s" () end material
+object "cube" visible on
+ group
+  -1 -1 -1   1 -1 -1   1 1 -1   -1 1 -1
+  -1 -1 1    1 -1 1    1 1 1    -1 1 1
+  0 0 0  1 0 0  1 1 0  0 1 0
+  v 0 t 8 v 1 t 9 v 2 t 10 v 3 t 11 v 4 t 8 v 5 t 9 v 6 t 10 v 7 t 11
+  ccmesh "cc" polygon 6 vertex 8
+   p "m" 0 3 2 1
+   p 4 5 6 7
+   p 0 1 5 4
+   p 1 2 6 5
+   p 2 3 7 6
+   p 3 0 4 7
+  end ccmesh
+  approximate ccmesh parametric 3 "cc"
+ end group
+end object
+instance "c" "cube" end instance
+)";
+    Scene s("declare shader color \"s\" () end declare\n" + body, "\"c\"");
+    ASSERT_TRUE(s.ok);
+    EXPECT_EQ(s.es->triangle_count(), size_t(6 * 64 * 2));
+    // Down the +x axis from outside: the face centre's limit point, 68/81 (Halstead's mask).
+    ASSERT_TRUE(s.trace(5, 0, 0, -1, 0, 0));
+    EXPECT_NEAR(s.state.point.x, 68.0 / 81.0, 1e-4);
+    EXPECT_NEAR(s.state.normal.x, 1, 1e-3);
+    EXPECT_EQ(s.state.material, s.tag("m"));
+    EXPECT_EQ(s.num_textures, 1);
+
+    std::mt19937 rng(5);
+    std::normal_distribution<double> gauss;
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    size_t misses = 0;
+    constexpr size_t kRays = 1000000;
+    for (size_t r = 0; r < kRays; ++r) {
+        double d[3] = {gauss(rng), gauss(rng), gauss(rng)};
+        const double l = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        RTCRayHit rh = Scene::ray(0.01, -0.02, 0.03, d[0] / l, d[1] / l, d[2] / l, kMaskEye);
+        rtcIntersect1(s.es->scene(), &ctx, &rh);
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) ++misses;
+    }
+    EXPECT_EQ(misses, 0u) << "of " << kRays;
+}
 
 }  // namespace
 }  // namespace mirage

@@ -1,0 +1,511 @@
+#include "engine/refine/subdiv.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <unordered_map>
+
+#include <opensubdiv/far/error.h>
+#include <opensubdiv/far/primvarRefiner.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+
+#include "engine/scene/elements.h"
+
+namespace mirage {
+
+namespace {
+
+namespace Far = OpenSubdiv::Far;
+namespace Sdc = OpenSubdiv::Sdc;
+
+constexpr double kPi = 3.14159265358979323846;
+
+// OpenSubdiv reports invalid topology through a process-wide callback; refinement runs on the
+// job's building thread, so a thread-local message is enough to hand it to our diagnostics.
+thread_local std::string osd_error;
+void record_osd_error(Far::ErrorType, const char* message) {
+    if (osd_error.empty()) osd_error = message ? message : "unknown error";
+}
+
+// Primvar buffers for OpenSubdiv's refiner: N floats per element, with Clear and AddWithWeight.
+template <int N>
+struct Prim {
+    float v[N];
+    void Clear(void* = nullptr) {
+        for (float& x : v) x = 0;
+    }
+    void AddWithWeight(const Prim& src, float w) {
+        for (int i = 0; i < N; ++i) v[i] += w * src.v[i];
+    }
+};
+using P3 = Prim<3>;
+
+struct V3d {
+    double x, y, z;
+};
+V3d sub(V3d a, V3d b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+V3d cross(V3d a, V3d b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+double dot(V3d a, V3d b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+double length(V3d a) { return std::sqrt(dot(a, a)); }
+
+V3d base_point(const SubdivBase& b, int v) {
+    return {b.positions[size_t(v) * 3], b.positions[size_t(v) * 3 + 1], b.positions[size_t(v) * 3 + 2]};
+}
+
+// Newell's normal of a base face (unnormalised).
+V3d face_normal(const SubdivBase& b, size_t first, int n) {
+    V3d s{0, 0, 0};
+    for (int i = 0; i < n; ++i) {
+        const V3d p = base_point(b, b.face_vertices[first + size_t(i)]);
+        const V3d q = base_point(b, b.face_vertices[first + size_t((i + 1) % n)]);
+        s.x += (p.y - q.y) * (p.z + q.z);
+        s.y += (p.z - q.z) * (p.x + q.x);
+        s.z += (p.x - q.x) * (p.y + q.y);
+    }
+    return s;
+}
+
+int levels_for_ratio(double ratio, double per_level) {
+    if (!(ratio > 1)) return 0;
+    return static_cast<int>(std::ceil(std::log(ratio) / std::log(per_level) - 1e-9));
+}
+
+// One surface's topology and data in OpenSubdiv's terms, gathered from the group.
+struct SubdivInput {
+    std::string name;
+    SourceLocation loc;
+    bool loop = false;
+    SubdivBase base;
+    std::vector<uint32_t> face_material;    // per face: into material_names, label, or kNoMaterial
+    std::vector<std::string> material_names;
+    std::vector<int> crease_pairs;          // topological vertex pairs
+    std::vector<float> crease_weights;
+    std::vector<int> corners;
+    std::vector<float> corner_weights;
+    std::vector<int> holes;
+    // Texture spaces: per space, the values (dims floats each) and per face corner the value index.
+    int tex_count = 0;
+    std::vector<uint8_t> tex_dims;
+    std::vector<std::vector<float>> tex_values;
+    std::vector<std::vector<int>> tex_indices;
+    bool derivs = false;
+};
+
+class Gatherer {
+public:
+    Gatherer(const Object& o, const Group& g, Diagnostics& d) : o_(o), g_(g), diags_(d) {}
+
+    // Topological vertex of group vertex `v` (one per position vector).
+    int topo(uint32_t v) {
+        const uint32_t vec = g_.vertices[size_t(v) * g_.layout.stride()];
+        auto [it, added] = by_vector_.emplace(vec, static_cast<int>(in_.base.positions.size() / 3));
+        if (added) {
+            const Vec3f& p = g_.vectors[vec];
+            in_.base.positions.insert(in_.base.positions.end(), {p.x, p.y, p.z});
+        }
+        return it->second;
+    }
+
+    void begin(const std::string& name, const SourceLocation& loc) {
+        in_ = SubdivInput{};
+        in_.name = name;
+        in_.loc = loc;
+        by_vector_.clear();
+        by_material_.clear();
+        const VertexLayout& L = g_.layout;
+        in_.tex_count = std::min<int>(L.tex, kMaxRefinedTextureSpaces);
+        in_.tex_dims.assign(size_t(in_.tex_count), 3);
+        in_.tex_values.assign(size_t(in_.tex_count), {});
+        in_.tex_indices.assign(size_t(in_.tex_count), {});
+        tex_by_vector_.assign(size_t(in_.tex_count), {});
+    }
+
+    uint32_t material(const std::string& name, int64_t label) {
+        if (o_.tagged) return label >= 0 && label < int64_t(UINT32_MAX) ? static_cast<uint32_t>(label) : kNoMaterial;
+        if (name.empty()) return kNoMaterial;
+        auto [it, added] = by_material_.emplace(name, static_cast<uint32_t>(in_.material_names.size()));
+        if (added) in_.material_names.push_back(name);
+        return it->second;
+    }
+
+    // Adds a face: its group vertices, its material, and (per edge i from corner i to i+1) its sharpness.
+    void face(const std::vector<uint32_t>& vertices, uint32_t material, const std::vector<double>& sharpness) {
+        const int n = static_cast<int>(vertices.size());
+        const size_t first = in_.base.face_vertices.size();
+        for (uint32_t v : vertices) in_.base.face_vertices.push_back(topo(v));
+        in_.base.face_sizes.push_back(n);
+        in_.face_material.push_back(material);
+        for (int i = 0; i < n && size_t(i) < sharpness.size(); ++i) {
+            if (!(sharpness[size_t(i)] > 0)) continue;
+            in_.crease_pairs.push_back(in_.base.face_vertices[first + size_t(i)]);
+            in_.crease_pairs.push_back(in_.base.face_vertices[first + size_t((i + 1) % n)]);
+            in_.crease_weights.push_back(static_cast<float>(std::min(sharpness[size_t(i)], 10.0)));
+        }
+        // Texture spaces: one face-varying value per distinct texture vector.
+        const VertexLayout& L = g_.layout;
+        const uint32_t stride = L.stride(), per_tex = L.tex_bump ? 3u : 1u;
+        for (int t = 0; t < in_.tex_count; ++t) {
+            const uint32_t slot = 1u + L.normal + L.deriv + uint32_t(t) * per_tex;
+            for (uint32_t v : vertices) {
+                const uint32_t vec = g_.vertices[size_t(v) * stride + slot];
+                auto [it, added] = tex_by_vector_[size_t(t)].emplace(vec, static_cast<int>(in_.tex_values[size_t(t)].size() / 3));
+                if (added) {
+                    const Vec3f& p = g_.vectors[vec];
+                    in_.tex_values[size_t(t)].insert(in_.tex_values[size_t(t)].end(), {p.x, p.y, p.z});
+                }
+                in_.tex_indices[size_t(t)].push_back(it->second);
+            }
+        }
+    }
+
+    void hole() { in_.holes.push_back(static_cast<int>(in_.base.face_sizes.size()) - 1); }
+
+    // Vertex flags of the group that touch this surface's vertices.
+    void vertex_flags() {
+        bool noted = false;
+        for (const VertexFlagEntry& f : g_.vertex_flags) {
+            const uint32_t vec = g_.vertices[size_t(f.vertex) * g_.layout.stride()];
+            auto it = by_vector_.find(vec);
+            if (it == by_vector_.end()) continue;
+            if (f.flag == VertexFlag::corner || f.flag == VertexFlag::cusp) {
+                in_.corners.push_back(it->second);
+                in_.corner_weights.push_back(10.0f);  // OpenSubdiv's infinitely sharp
+            } else if (!noted) {
+                diags_.warning(in_.loc, "subdivision", "surface \"" + in_.name +
+                                                           "\": conic and dart vertex flags have no OpenSubdiv "
+                                                           "counterpart; ignored");
+                noted = true;
+            }
+        }
+    }
+
+    SubdivInput& input() { return in_; }
+
+private:
+    const Object& o_;
+    const Group& g_;
+    Diagnostics& diags_;
+    SubdivInput in_;
+    std::unordered_map<uint32_t, int> by_vector_;
+    std::unordered_map<std::string, uint32_t> by_material_;
+    std::vector<std::unordered_map<uint32_t, int>> tex_by_vector_;
+};
+
+double number_of(const Value& v) { return v.numbers.empty() ? 0 : v.numbers.front(); }
+
+// Refines one gathered surface into `out`.
+bool refine(const SubdivInput& in, const ResolvedApproximation* approx, const RefineView& view, size_t max_triangles,
+            RefinedMesh& out, Diagnostics& diags) {
+    const int nfaces = static_cast<int>(in.base.face_sizes.size());
+    if (nfaces == 0) return true;
+    Far::TopologyDescriptor desc;
+    desc.numVertices = static_cast<int>(in.base.positions.size() / 3);
+    desc.numFaces = nfaces;
+    desc.numVertsPerFace = in.base.face_sizes.data();
+    desc.vertIndicesPerFace = in.base.face_vertices.data();
+    desc.numCreases = static_cast<int>(in.crease_weights.size());
+    desc.creaseVertexIndexPairs = in.crease_pairs.data();
+    desc.creaseWeights = in.crease_weights.data();
+    desc.numCorners = static_cast<int>(in.corners.size());
+    desc.cornerVertexIndices = in.corners.data();
+    desc.cornerWeights = in.corner_weights.data();
+    desc.numHoles = static_cast<int>(in.holes.size());
+    desc.holeIndices = in.holes.data();
+    std::vector<Far::TopologyDescriptor::FVarChannel> channels(static_cast<size_t>(in.tex_count));
+    for (int t = 0; t < in.tex_count; ++t) {
+        channels[size_t(t)].numValues = static_cast<int>(in.tex_values[size_t(t)].size() / 3);
+        channels[size_t(t)].valueIndices = in.tex_indices[size_t(t)].data();
+    }
+    desc.numFVarChannels = in.tex_count;
+    desc.fvarChannels = channels.data();
+
+    Sdc::Options sdc;
+    sdc.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
+    sdc.SetFVarLinearInterpolation(Sdc::Options::FVAR_LINEAR_CORNERS_ONLY);
+    sdc.SetTriangleSubdivision(Sdc::Options::TRI_SUB_SMOOTH);
+    const Sdc::SchemeType scheme = in.loop ? Sdc::SCHEME_LOOP : Sdc::SCHEME_CATMARK;
+
+    osd_error.clear();
+    Far::SetErrorCallback(record_osd_error);
+    std::unique_ptr<Far::TopologyRefiner> refiner(Far::TopologyRefinerFactory<Far::TopologyDescriptor>::Create(
+        desc, Far::TopologyRefinerFactory<Far::TopologyDescriptor>::Options(scheme, sdc)));
+    if (!refiner) {
+        diags.error(in.loc, "subdivision", "surface \"" + in.name + "\": OpenSubdiv rejects its topology (" +
+                                               (osd_error.empty() ? std::string("invalid topology") : osd_error) + ")");
+        return false;
+    }
+
+    int level = subdivision_level(in.base, approx, view);
+    // Memory bound: each level multiplies the faces by 4 (Catmull-Clark quads become 2 triangles).
+    const size_t tris_per_face = in.loop ? 1 : 2;
+    const int wanted = level;
+    while (level > 0 && size_t(nfaces) * tris_per_face * (size_t(1) << (2 * level)) > max_triangles) --level;
+    if (level < wanted)
+        diags.warning(in.loc, "subdivision", "surface \"" + in.name + "\": subdivision level " + std::to_string(wanted) +
+                                                 " would exceed " + std::to_string(max_triangles) +
+                                                 " triangles; refined to level " + std::to_string(level));
+
+    Far::TopologyRefiner::UniformOptions uniform(level);
+    uniform.fullTopologyInLastLevel = true;
+    refiner->RefineUniform(uniform);
+
+    // Positions through every level, then to the limit with tangents.
+    std::vector<P3> verts(static_cast<size_t>(refiner->GetNumVerticesTotal()));
+    for (int v = 0; v < desc.numVertices; ++v)
+        for (int c = 0; c < 3; ++c) verts[size_t(v)].v[c] = in.base.positions[size_t(v) * 3 + size_t(c)];
+    Far::PrimvarRefiner primvar(*refiner);
+    P3* src = verts.data();
+    for (int l = 1; l <= level; ++l) {
+        P3* dst = src + refiner->GetLevel(l - 1).GetNumVertices();
+        primvar.Interpolate(l, src, dst);
+        src = dst;
+    }
+    const Far::TopologyLevel& last = refiner->GetLevel(level);
+    const int nverts = last.GetNumVertices();
+    const size_t nv = static_cast<size_t>(nverts);
+    std::vector<P3> limit(nv), du(nv), dv(nv);
+    primvar.Limit(src, limit, du, dv);
+
+    // Texture values likewise, per face-varying channel, to the limit.
+    std::vector<std::vector<P3>> tex_limit(static_cast<size_t>(in.tex_count));
+    for (int t = 0; t < in.tex_count; ++t) {
+        std::vector<P3> values(static_cast<size_t>(refiner->GetNumFVarValuesTotal(t)));
+        const std::vector<float>& base = in.tex_values[size_t(t)];
+        for (size_t i = 0; i < base.size() / 3; ++i)
+            for (int c = 0; c < 3; ++c) values[i].v[c] = base[i * 3 + size_t(c)];
+        P3* fsrc = values.data();
+        for (int l = 1; l <= level; ++l) {
+            P3* fdst = fsrc + refiner->GetLevel(l - 1).GetNumFVarValues(t);
+            primvar.InterpolateFaceVarying(l, fsrc, fdst, t);
+            fsrc = fdst;
+        }
+        tex_limit[size_t(t)].resize(size_t(last.GetNumFVarValues(t)));
+        primvar.LimitFaceVarying(fsrc, tex_limit[size_t(t)], t);
+    }
+
+    // Each last-level face's base face (for its material), through the parent chain.
+    std::vector<int> base_face(static_cast<size_t>(nfaces));
+    for (int f = 0; f < nfaces; ++f) base_face[size_t(f)] = f;
+    for (int l = 1; l <= level; ++l) {
+        const Far::TopologyLevel& lv = refiner->GetLevel(l);
+        std::vector<int> next(static_cast<size_t>(lv.GetNumFaces()));
+        for (int f = 0; f < lv.GetNumFaces(); ++f) next[size_t(f)] = base_face[size_t(lv.GetFaceParentFace(f))];
+        base_face.swap(next);
+    }
+
+    // Output vertices: one per (vertex, texture values) combination met at a face corner.
+    out.loc = in.loc;
+    out.has_normal = true;
+    out.has_derivs = in.derivs;
+    out.tex_dims = in.tex_dims;
+    out.material_names = in.material_names;
+    const uint32_t per_vertex = out.floats_per_vertex();
+    std::unordered_map<uint64_t, uint32_t> corner_vertex;
+    std::vector<uint32_t> plain(nv, UINT32_MAX);  // without texture spaces
+    auto emit_vertex = [&](int v, int f, int corner) -> uint32_t {
+        uint64_t key = uint64_t(uint32_t(v));
+        if (in.tex_count) {
+            // The first channel's value index identifies the combination well enough when the
+            // channels share seams; otherwise every channel's index is folded in.
+            uint64_t h = 0;
+            for (int t = 0; t < in.tex_count; ++t) h = h * 1000003u + uint64_t(uint32_t(last.GetFaceFVarValues(f, t)[corner]));
+            key = (uint64_t(uint32_t(v)) << 32) ^ h;
+            auto it = corner_vertex.find(key);
+            if (it != corner_vertex.end()) return it->second;
+        } else if (plain[size_t(v)] != UINT32_MAX) {
+            return plain[size_t(v)];
+        }
+        const uint32_t index = static_cast<uint32_t>(out.vertex_data.size() / per_vertex);
+        const P3& p = limit[size_t(v)];
+        V3d a{du[size_t(v)].v[0], du[size_t(v)].v[1], du[size_t(v)].v[2]};
+        V3d b{dv[size_t(v)].v[0], dv[size_t(v)].v[1], dv[size_t(v)].v[2]};
+        V3d n = cross(a, b);
+        const double len = length(n);
+        if (len > 0) n = {n.x / len, n.y / len, n.z / len};
+        float vals[3 + 3 + 6 + 3 * kMaxRefinedTextureSpaces];  // one vertex, at most
+        size_t k = 0;
+        for (float c : p.v) vals[k++] = c;
+        vals[k++] = float(n.x), vals[k++] = float(n.y), vals[k++] = float(n.z);
+        if (in.derivs) {
+            for (float c : du[size_t(v)].v) vals[k++] = c;
+            for (float c : dv[size_t(v)].v) vals[k++] = c;
+        }
+        for (int t = 0; t < in.tex_count; ++t) {
+            const P3& tv = tex_limit[size_t(t)][size_t(last.GetFaceFVarValues(f, t)[corner])];
+            for (float c : tv.v) vals[k++] = c;
+        }
+        for (size_t i = 0; i < k; ++i) out.vertex_data.push_back(vals[i]);
+        if (in.tex_count) corner_vertex.emplace(key, index);
+        else plain[size_t(v)] = index;
+        return index;
+    };
+    const bool any_material = std::any_of(in.face_material.begin(), in.face_material.end(),
+                                          [](uint32_t m) { return m != kNoMaterial; });
+    for (int f = 0; f < last.GetNumFaces(); ++f) {
+        if (last.IsFaceHole(f)) continue;
+        const Far::ConstIndexArray fv = last.GetFaceVertices(f);
+        uint32_t idx[4];
+        const int n = std::min(fv.size(), 4);
+        for (int c = 0; c < n; ++c) idx[c] = emit_vertex(fv[c], f, c);
+        const uint32_t m = in.face_material[size_t(base_face[size_t(f)])];
+        auto tri = [&](uint32_t a, uint32_t b, uint32_t c) {
+            out.triangles.push_back(a);
+            out.triangles.push_back(b);
+            out.triangles.push_back(c);
+            if (any_material) out.materials.push_back(m);
+        };
+        if (n >= 3) tri(idx[0], idx[1], idx[2]);
+        if (n == 4) tri(idx[0], idx[2], idx[3]);
+    }
+
+    // Limit normals follow OpenSubdiv's tangent order; point them to the side the faces'
+    // winding gives (counter-clockwise seen from the front), per surface, by the majority.
+    double agreement = 0;
+    const uint32_t ntri = out.triangle_count();
+    for (uint32_t t = 0; t < ntri; ++t) {
+        const float* p[3];
+        for (int c = 0; c < 3; ++c) p[c] = out.vertex_data.data() + size_t(out.triangles[size_t(t) * 3 + size_t(c)]) * per_vertex;
+        const V3d e1{p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
+        const V3d e2{p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
+        const V3d g = cross(e1, e2);
+        for (int c = 0; c < 3; ++c) agreement += dot(g, V3d{p[c][3], p[c][4], p[c][5]});
+    }
+    if (agreement < 0)
+        for (size_t v = 0; v < out.vertex_data.size() / per_vertex; ++v)
+            for (int c = 3; c < 6; ++c) out.vertex_data[v * per_vertex + size_t(c)] = -out.vertex_data[v * per_vertex + size_t(c)];
+    return true;
+}
+
+}  // namespace
+
+int subdivision_level(const SubdivBase& base, const ResolvedApproximation* approx, const RefineView& view) {
+    if (!approx) return kDefaultSubdivisionLevel;
+    const ResolvedApproximation& a = *approx;
+    int level = 0;
+    if (a.method != ResolvedApproximation::Method::adaptive) {
+        level = static_cast<int>(std::lround(a.u));
+    } else {
+        int by_length = 0, by_angle = 0, by_distance = 0;
+        size_t first = 0;
+        for (size_t f = 0; f < base.face_sizes.size(); ++f) {
+            const int n = base.face_sizes[f];
+            for (int i = 0; i < n; ++i) {
+                const V3d p = base_point(base, base.face_vertices[first + size_t(i)]);
+                const V3d q = base_point(base, base.face_vertices[first + size_t((i + 1) % n)]);
+                if (a.length > 0) {
+                    double len = length(sub(q, p));
+                    if (a.view && view.available)
+                        len *= view.pixels_per_unit((p.x + q.x) / 2, (p.y + q.y) / 2, (p.z + q.z) / 2);
+                    by_length = std::max(by_length, levels_for_ratio(len / a.length, 2));
+                }
+            }
+            first += size_t(n);
+        }
+        if (a.angle_degrees > 0 || a.distance > 0) {
+            // Neighbouring faces by shared edges: the angle between their normals, and the
+            // sagitta-like distance a base edge is away from a smooth surface (edge length times
+            // the angle's half tangent, an estimate of how far the limit surface bulges).
+            std::unordered_map<uint64_t, std::pair<size_t, double>> edge_face;
+            size_t off = 0;
+            double max_angle = 0, max_distance = 0;
+            for (size_t f = 0; f < base.face_sizes.size(); ++f) {
+                const int n = base.face_sizes[f];
+                V3d nf = face_normal(base, off, n);
+                const double ln = length(nf);
+                if (ln > 0) nf = {nf.x / ln, nf.y / ln, nf.z / ln};
+                for (int i = 0; i < n; ++i) {
+                    const int va = base.face_vertices[off + size_t(i)], vb = base.face_vertices[off + size_t((i + 1) % n)];
+                    const uint64_t key = (uint64_t(uint32_t(std::min(va, vb))) << 32) | uint32_t(std::max(va, vb));
+                    auto it = edge_face.find(key);
+                    if (it == edge_face.end()) {
+                        edge_face.emplace(key, std::make_pair(f, 0.0));
+                        continue;
+                    }
+                    size_t o = 0;
+                    for (size_t g = 0; g < it->second.first; ++g) o += size_t(base.face_sizes[g]);
+                    V3d ng = face_normal(base, o, base.face_sizes[it->second.first]);
+                    const double lg = length(ng);
+                    if (lg > 0) ng = {ng.x / lg, ng.y / lg, ng.z / lg};
+                    const double angle = std::acos(std::clamp(dot(nf, ng), -1.0, 1.0));
+                    max_angle = std::max(max_angle, angle);
+                    const double elen = length(sub(base_point(base, va), base_point(base, vb)));
+                    max_distance = std::max(max_distance, elen * std::tan(std::min(angle, 3.0) / 4) / 2);
+                }
+                off += size_t(n);
+            }
+            if (a.angle_degrees > 0) by_angle = levels_for_ratio(max_angle * 180 / kPi / a.angle_degrees, 2);
+            if (a.distance > 0) by_distance = levels_for_ratio(max_distance / a.distance, 4);
+        }
+        const int criteria[3] = {a.length > 0 ? by_length : -1, a.angle_degrees > 0 ? by_angle : -1,
+                                 a.distance > 0 ? by_distance : -1};
+        // All criteria must hold (the finest level), unless `any`: the first that holds.
+        level = a.any ? 1 << 20 : 0;
+        for (int c : criteria)
+            if (c >= 0) level = a.any ? std::min(level, c) : std::max(level, c);
+        if (level == 1 << 20) level = 0;
+    }
+    return std::clamp(level, a.min_subdivisions, a.max_subdivisions);
+}
+
+bool refine_subdivision_surfaces(const Object& o, const Group& g, const RefineView& view, std::vector<RefinedMesh>& out,
+                                 Diagnostics& diags, size_t max_triangles) {
+    bool ok = true;
+    Gatherer gather(o, g, diags);
+    auto finish = [&](const Approximation* a) {
+        ResolvedApproximation r;
+        if (a) r = resolve_approximation(*a, diags);
+        RefinedMesh mesh;
+        const bool done = refine(gather.input(), a ? &r : nullptr, view, max_triangles, mesh, diags);
+        ok &= done;
+        if (done && mesh.triangle_count()) out.push_back(std::move(mesh));
+    };
+    for (const CcMesh& m : g.ccmeshes) {
+        gather.begin(m.name, m.loc);
+        uint32_t material = kNoMaterial;
+        for (const CcPolygon& p : m.polygons) {
+            if (!p.material.empty() || p.label >= 0) material = gather.material(p.material, p.label);
+            gather.face(p.vertices, material, p.creases);
+        }
+        gather.vertex_flags();
+        gather.input().derivs = !m.derivatives.empty();
+        finish(approximation_for(g, "ccmesh", m.name));
+    }
+    for (const SubdivSurface& s : g.subdivision_surfaces) {
+        gather.begin(s.name, s.loc);
+        bool all_triangles = true, detail_noted = false;
+        uint32_t material = kNoMaterial;
+        for (const SubdivPolygon& p : s.polygons) {
+            all_triangles &= p.vertices.size() == 3;
+            if (!p.material.empty() || p.label >= 0) material = gather.material(p.material, p.label);
+            std::vector<double> sharpness;
+            bool hole = false;
+            for (const SubdivDetail& d : p.details) {
+                if (d.keyword == "crease" && !d.args.empty()) {
+                    // crease mask s0 s1 ...: edge i gets the next value when bit i is set.
+                    const auto mask = static_cast<uint64_t>(number_of(d.args[0]));
+                    sharpness.assign(p.vertices.size(), 0);
+                    size_t next = 1;
+                    for (size_t e = 0; e < p.vertices.size() && e < 64; ++e)
+                        if (mask & (uint64_t(1) << e) && next < d.args.size()) sharpness[e] = number_of(d.args[next++]);
+                } else if (d.keyword == "trim") {
+                    hole = true;
+                } else if (!detail_noted) {
+                    diags.warning(d.loc, "subdivision", "subdivision surface \"" + s.name +
+                                                            "\": hierarchical detail is not applied; the base "
+                                                            "mesh is refined");
+                    detail_noted = true;
+                }
+            }
+            gather.face(p.vertices, material, sharpness);
+            if (hole) gather.hole();
+        }
+        gather.input().loop = all_triangles && !s.polygons.empty();
+        gather.vertex_flags();
+        gather.input().derivs = !s.derivatives.empty();
+        finish(approximation_for(g, "subdivision surface", s.name));
+    }
+    return ok;
+}
+
+}  // namespace mirage

@@ -1,0 +1,54 @@
+// Subdivision surfaces refined with OpenSubdiv: `ccmesh` objects and mental ray 3.x
+// `subdivision surface` objects become RefinedMeshes on the limit surface.
+//
+// Topology: the faces' vertices are the group's vertices; faces sharing a position vector share
+// a topological vertex (so a texture seam does not tear the surface), and texture spaces are
+// face-varying channels (values: the texture vectors), refined with OpenSubdiv's default
+// face-varying interpolation (linear at boundaries and corners: `FVAR_LINEAR_CORNERS_ONLY`).
+// Scheme: Catmull-Clark (triangles smoothed with OpenSubdiv's TRI_SUB_SMOOTH rule) for
+// ccmeshes and for subdivision surfaces with any quad; Loop for all-triangle subdivision
+// surfaces. Boundaries: edges and corners interpolated (VTX_BOUNDARY_EDGE_AND_CORNER).
+// Sharpness: ccmesh `crease` lists give edge i (vertex i to i+1) its sharpness; subdivision
+// surface `crease mask s...` gives the edges whose bit is set in `mask` the values in order;
+// `corner` and `cusp` vertex flags make the vertex infinitely sharp (`conic` and `dart` have no
+// OpenSubdiv counterpart and are ignored with a note). A subdivision-surface polygon with `trim`
+// is a hole. Hierarchical detail (`{ ... }` blocks) is not applied: warned once per surface.
+//
+// Level: `approximate ccmesh|subdivision surface parametric n` refines n times (uniformly, then
+// every vertex is moved to the limit surface with its limit tangents: normals and dP/du, dP/dv).
+// Adaptive criteria choose one level for the whole surface: `length` from the longest base edge
+// (in pixels with `view`), `angle` from the largest angle between neighbouring base faces,
+// `distance` from the largest distance between a base vertex and its limit position; each level
+// halves lengths and angles and quarters distances. The level stays within `min max`
+// subdivisions and is lowered (with a warning) when the mesh would exceed kMaxRefinedTriangles.
+// Without an approximation statement the level is kDefaultSubdivisionLevel.
+#pragma once
+#include <vector>
+
+#include "engine/core/diagnostics.h"
+#include "engine/refine/approximation.h"
+#include "engine/refine/refine_view.h"
+#include "engine/refine/refined_mesh.h"
+
+namespace mirage {
+
+inline constexpr int kDefaultSubdivisionLevel = 2;
+inline constexpr size_t kMaxRefinedTriangles = size_t(1) << 24;  // per surface
+
+// The level an approximation asks of a mesh whose base topology is `base` (positions, faces),
+// exposed for tests. `approx` may be null (the default level).
+struct SubdivBase {
+    std::vector<float> positions;       // 3 per topological vertex
+    std::vector<int> face_sizes;
+    std::vector<int> face_vertices;     // topological vertex indices
+};
+int subdivision_level(const SubdivBase& base, const ResolvedApproximation* approx, const RefineView& view);
+
+// Refines every ccmesh and subdivision surface of group `g` of object `o`, one RefinedMesh each,
+// appended to `out`. False after an error (reported at the surface, id `subdivision`).
+// `max_triangles` bounds each surface (the level is lowered, with a warning, to stay below it).
+bool refine_subdivision_surfaces(const Object& o, const Group& g, const RefineView& view,
+                                 std::vector<RefinedMesh>& out, Diagnostics& diags,
+                                 size_t max_triangles = kMaxRefinedTriangles);
+
+}  // namespace mirage

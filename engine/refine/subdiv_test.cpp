@@ -1,0 +1,235 @@
+// Subdivision surfaces against values derived by hand: Catmull-Clark limit points of a cube
+// (Halstead's limit mask: (n^2 v + 4 sum e + sum f) / (n (n + 5))), creases, boundaries,
+// face-varying texture coordinates, Loop triangles, levels and limits.
+#include "engine/refine/subdiv.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/scene/elements.h"
+#include "parser/reader.h"
+
+namespace mirage {
+namespace {
+
+struct Refined {
+    SourceFiles files;
+    Diagnostics diags{files};
+    Database db;
+    std::vector<RefinedMesh> meshes;
+    bool ok = false;
+    explicit Refined(const std::string& text, size_t max_triangles = kMaxRefinedTriangles) {
+        ReaderOptions opt;
+        opt.use_env_include_path = false;
+        Reader r(db, files, diags, opt);
+        if (!r.read_string("t.mi", text)) return;
+        const Object* o = db.find_as<Object>("obj", ElementKind::object);
+        if (!o) return;
+        ok = true;
+        for (const Group& g : o->groups) ok &= refine_subdivision_surfaces(*o, g, RefineView{}, meshes, diags, max_triangles);
+    }
+    bool has_warning(const std::string& id) const {
+        for (const auto& d : diags.all())
+            if (d.severity == Severity::warning && d.id == id) return true;
+        return false;
+    }
+};
+
+const char* kCubeVectors = R"(
+  -1 -1 -1   1 -1 -1   1 1 -1   -1 1 -1
+  -1 -1 1    1 -1 1    1 1 1    -1 1 1
+  v 0 v 1 v 2 v 3 v 4 v 5 v 6 v 7
+)";
+
+std::string cube(const std::string& crease, const std::string& approx) {
+    return std::string("object \"obj\" visible on\n group\n") + kCubeVectors +
+           "  ccmesh \"cc\" polygon 6 vertex 8\n"
+           "   p 0 3 2 1 " + crease + "\n   p 4 5 6 7 " + crease + "\n   p 0 1 5 4 " + crease +
+           "\n   p 1 2 6 5 " + crease + "\n   p 2 3 7 6 " + crease + "\n   p 3 0 4 7 " + crease +
+           "\n  end ccmesh\n  " + approx + "\n end group\nend object\n";
+}
+
+// The output vertex that maximises dot(position, dir).
+const float* extreme(const RefinedMesh& m, double dx, double dy, double dz) {
+    const uint32_t f = m.floats_per_vertex();
+    const float* best = nullptr;
+    double best_d = -1e30;
+    for (uint32_t v = 0; v < m.vertex_count(); ++v) {
+        const float* p = m.vertex_data.data() + size_t(v) * f;
+        const double d = p[0] * dx + p[1] * dy + p[2] * dz;
+        if (d > best_d) best_d = d, best = p;
+    }
+    return best;
+}
+
+TEST(Subdivision, CubeLimitPointsMatchTheCatmullClarkMasks) {
+    Refined r(cube("", "approximate ccmesh parametric 3 \"cc\""));
+    ASSERT_TRUE(r.ok);
+    ASSERT_EQ(r.meshes.size(), 1u);
+    const RefinedMesh& m = r.meshes[0];
+    EXPECT_EQ(m.triangle_count(), 6u * 64u * 2u);  // 6 quads, 4^3 each, 2 triangles per quad
+    // Corner (valence 3): (9 v + 4 (1,1,1) - (1,1,1)) / 24 = (0.5, 0.5, 0.5).
+    const float* c = extreme(m, 1, 1, 1);
+    EXPECT_NEAR(c[0], 0.5, 1e-5);
+    EXPECT_NEAR(c[1], 0.5, 1e-5);
+    EXPECT_NEAR(c[2], 0.5, 1e-5);
+    // Its normal is the diagonal, outward (the faces wind counter-clockwise seen from outside).
+    const double s = 1 / std::sqrt(3.0);
+    EXPECT_NEAR(c[3], s, 1e-5);
+    EXPECT_NEAR(c[4], s, 1e-5);
+    EXPECT_NEAR(c[5], s, 1e-5);
+    // Face centre: after one step a regular vertex, (16 + 4 * 3 + 20/9) / 36 = 68/81.
+    const float* f = extreme(m, 1, 0, 0);
+    EXPECT_NEAR(f[0], 68.0 / 81.0, 1e-5);
+    EXPECT_NEAR(f[1], 0, 1e-6);
+    EXPECT_NEAR(f[2], 0, 1e-6);
+    EXPECT_NEAR(f[3], 1, 1e-6);
+}
+
+TEST(Subdivision, InfinitelySharpCreasesKeepTheCube) {
+    Refined r(cube("crease 10 10 10 10", "approximate ccmesh parametric 2 \"cc\""));
+    ASSERT_TRUE(r.ok);
+    ASSERT_EQ(r.meshes.size(), 1u);
+    const RefinedMesh& m = r.meshes[0];
+    // Three creased edges make every corner a corner: it stays; faces stay flat.
+    const float* c = extreme(m, 1, 1, 1);
+    EXPECT_NEAR(c[0], 1, 1e-6);
+    EXPECT_NEAR(c[1], 1, 1e-6);
+    EXPECT_NEAR(c[2], 1, 1e-6);
+    const float* f = extreme(m, 1, 0.001, 0.002);
+    EXPECT_NEAR(f[0], 1, 1e-6);
+    for (uint32_t v = 0; v < m.vertex_count(); ++v) {
+        const float* p = m.vertex_data.data() + size_t(v) * m.floats_per_vertex();
+        const double linf = std::max({std::fabs(p[0]), std::fabs(p[1]), std::fabs(p[2])});
+        EXPECT_NEAR(linf, 1, 1e-5) << "vertex " << v << " left the cube's surface";
+    }
+}
+
+TEST(Subdivision, HalfSharpCreasesLieBetweenSmoothAndSharp) {
+    Refined smooth(cube("", "approximate ccmesh parametric 3 \"cc\""));
+    Refined half(cube("crease 1 1 1 1", "approximate ccmesh parametric 3 \"cc\""));
+    ASSERT_TRUE(smooth.ok && half.ok);
+    const double s = extreme(smooth.meshes[0], 1, 1, 1)[0];
+    const double h = extreme(half.meshes[0], 1, 1, 1)[0];
+    EXPECT_GT(h, s + 0.05);
+    EXPECT_LT(h, 1 - 0.05);
+}
+
+TEST(Subdivision, PlanarBoundaryMeshStaysInItsPlaneWithCornersInterpolated) {
+    Refined r(R"(
+object "obj" visible on
+ group
+  -1 -1 0  0 -1 0  1 -1 0   -1 0 0  0 0 0  1 0 0   -1 1 0  0 1 0  1 1 0
+  0 0 0  0.5 0 0  1 0 0   0 0.5 0  0.5 0.5 0  1 0.5 0   0 1 0  0.5 1 0  1 1 0
+  v 0 t 9  v 1 t 10  v 2 t 11  v 3 t 12  v 4 t 13  v 5 t 14  v 6 t 15  v 7 t 16  v 8 t 17
+  ccmesh "cc" polygon 4 vertex 9
+   p 0 1 4 3
+   p 1 2 5 4
+   p 3 4 7 6
+   p 4 5 8 7
+  end ccmesh
+  approximate ccmesh parametric 2 "cc"
+ end group
+end object
+)");
+    ASSERT_TRUE(r.ok) << r.diags.all().size();
+    ASSERT_EQ(r.meshes.size(), 1u);
+    const RefinedMesh& m = r.meshes[0];
+    ASSERT_EQ(m.tex_dims.size(), 1u);
+    const uint32_t fpv = m.floats_per_vertex();
+    for (uint32_t v = 0; v < m.vertex_count(); ++v) EXPECT_NEAR(m.vertex_data[size_t(v) * fpv + 2], 0, 1e-7);
+    // The corner (1, 1) is interpolated, and so is its texture coordinate (linear corners).
+    const float* c = extreme(m, 1, 1, 0);
+    EXPECT_NEAR(c[0], 1, 1e-6);
+    EXPECT_NEAR(c[1], 1, 1e-6);
+    EXPECT_NEAR(c[3 + 3 + 0], 1, 1e-6);
+    EXPECT_NEAR(c[3 + 3 + 1], 1, 1e-6);
+    // Normals: +z (counter-clockwise seen from +z).
+    EXPECT_NEAR(c[5], 1, 1e-6);
+    // A boundary point on the straight edge y = -1 stays on it.
+    const float* b = extreme(m, 0.001, -1, 0);
+    EXPECT_NEAR(b[1], -1, 1e-6);
+}
+
+TEST(Subdivision, AllTriangleSubdivisionSurfacesUseLoopAndFaceOutward) {
+    Refined r(R"(
+object "obj" visible on
+ group
+  1 1 1  -1 -1 1  -1 1 -1  1 -1 -1
+  v 0 v 1 v 2 v 3
+  subdivision surface "s"
+   p 0 1 3
+   p 0 2 1
+   p 0 3 2
+   p 1 2 3
+  end subdivision surface
+  approximate subdivision surface parametric 2 "s"
+ end group
+end object
+)");
+    ASSERT_TRUE(r.ok);
+    ASSERT_EQ(r.meshes.size(), 1u);
+    const RefinedMesh& m = r.meshes[0];
+    EXPECT_EQ(m.triangle_count(), 4u * 16u);  // Loop: each triangle into 4 per level
+    const uint32_t fpv = m.floats_per_vertex();
+    for (uint32_t v = 0; v < m.vertex_count(); ++v) {
+        const float* p = m.vertex_data.data() + size_t(v) * fpv;
+        EXPECT_GT(p[0] * p[3] + p[1] * p[4] + p[2] * p[5], 0) << "normal of vertex " << v << " points inward";
+    }
+}
+
+TEST(Subdivision, LevelsFollowTheCriteriaAndTheTriangleBound) {
+    SubdivBase base;
+    base.positions = {0, 0, 0, 2, 0, 0, 2, 2, 0, 0, 2, 0};
+    base.face_sizes = {4};
+    base.face_vertices = {0, 1, 2, 3};
+    ResolvedApproximation a;
+    a.method = ResolvedApproximation::Method::adaptive;
+    a.length = 0.25;  // edges of 2: 8 times too long, three halvings
+    EXPECT_EQ(subdivision_level(base, &a, RefineView{}), 3);
+    a.max_subdivisions = 2;
+    EXPECT_EQ(subdivision_level(base, &a, RefineView{}), 2);
+    a.max_subdivisions = 5;
+    a.view = true;
+    RefineView view;
+    view.available = true;
+    view.object_to_camera.m[14] = -10;  // the square 10 units in front of the camera
+    view.focal = 1, view.aperture = 1, view.x_resolution = 100;
+    a.length = 5;  // 2 units at depth 10: 20 pixels, 4 times too long
+    EXPECT_EQ(subdivision_level(base, &a, view), 2);
+    EXPECT_EQ(subdivision_level(base, nullptr, view), kDefaultSubdivisionLevel);
+
+    Refined bounded(cube("", "approximate ccmesh parametric 4 \"cc\""), 1000);
+    ASSERT_TRUE(bounded.ok);
+    EXPECT_TRUE(bounded.has_warning("subdivision"));
+    EXPECT_EQ(bounded.meshes[0].triangle_count(), 6u * 64u * 2u);  // level 3: 768 <= 1000 < 3072
+}
+
+TEST(Subdivision, InvalidTopologyIsALocatedError) {
+    Refined r(R"(
+object "obj" visible on
+ group
+  0 0 0  1 0 0  1 1 0  0 1 0  0 0 1
+  v 0 v 1 v 2 v 3 v 4
+  ccmesh "cc" polygon 3 vertex 5
+   p 0 1 2 3
+   p 0 1 4
+   p 1 0 3
+  end ccmesh
+ end group
+end object
+)");
+    // Three faces on edge 0-1, two of them with the same orientation: non-manifold. OpenSubdiv
+    // accepts some non-manifold meshes; either it refines, or the error names the surface.
+    if (!r.ok) {
+        ASSERT_FALSE(r.diags.all().empty());
+        EXPECT_EQ(r.diags.all().back().id, "subdivision");
+        EXPECT_NE(r.diags.all().back().message.find("\"cc\""), std::string::npos);
+    } else {
+        EXPECT_EQ(r.meshes.size(), 1u);
+    }
+}
+
+}  // namespace
+}  // namespace mirage
