@@ -113,6 +113,7 @@ public:
         in_.loc = loc;
         by_vector_.clear();
         by_material_.clear();
+        faces_seen_ = 0;
         const VertexLayout& L = g_.layout;
         in_.tex_count = std::min<int>(L.tex, kMaxRefinedTextureSpaces);
         in_.tex_dims.assign(size_t(in_.tex_count), 3);
@@ -129,11 +130,25 @@ public:
         return it->second;
     }
 
-    // Adds a face: its group vertices, its material, and (per edge i from corner i to i+1) its sharpness.
-    void face(const std::vector<uint32_t>& vertices, uint32_t material, const std::vector<double>& sharpness) {
+    // Adds a face: its group vertices, its material, and (per edge i from corner i to i+1) its
+    // sharpness. A face that meets one position twice has no shape OpenSubdiv can refine: it is
+    // left out with a warning (false).
+    bool face(const std::vector<uint32_t>& vertices, uint32_t material, const std::vector<double>& sharpness) {
         const int n = static_cast<int>(vertices.size());
         const size_t first = in_.base.face_vertices.size();
         for (uint32_t v : vertices) in_.base.face_vertices.push_back(topo(v));
+        for (int i = 0; i < n; ++i)
+            for (int j = i + 1; j < n; ++j)
+                if (in_.base.face_vertices[first + size_t(i)] == in_.base.face_vertices[first + size_t(j)]) {
+                    in_.base.face_vertices.resize(first);
+                    diags_.warning(in_.loc, "subdivision",
+                                   "surface \"" + in_.name + "\": polygon " + std::to_string(faces_seen_) +
+                                       " meets the same position twice (corners " + std::to_string(i) + " and " +
+                                       std::to_string(j) + "); left out");
+                    ++faces_seen_;
+                    return false;
+                }
+        ++faces_seen_;
         in_.base.face_sizes.push_back(n);
         in_.face_material.push_back(material);
         for (int i = 0; i < n && size_t(i) < sharpness.size(); ++i) {
@@ -157,6 +172,7 @@ public:
                 in_.tex_indices[size_t(t)].push_back(it->second);
             }
         }
+        return true;
     }
 
     void hole() { in_.holes.push_back(static_cast<int>(in_.base.face_sizes.size()) - 1); }
@@ -190,6 +206,7 @@ private:
     std::unordered_map<uint32_t, int> by_vector_;
     std::unordered_map<std::string, uint32_t> by_material_;
     std::vector<std::unordered_map<uint32_t, int>> tex_by_vector_;
+    size_t faces_seen_ = 0;
 };
 
 double number_of(const Value& v) { return v.numbers.empty() ? 0 : v.numbers.front(); }
@@ -497,8 +514,7 @@ bool refine_subdivision_surfaces(const Object& o, const Group& g, const RefineVi
                     detail_noted = true;
                 }
             }
-            gather.face(p.vertices, material, sharpness);
-            if (hole) gather.hole();
+            if (gather.face(p.vertices, material, sharpness) && hole) gather.hole();
         }
         gather.input().loop = all_triangles && !s.polygons.empty();
         gather.vertex_flags();

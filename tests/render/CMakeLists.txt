@@ -28,6 +28,7 @@ add_executable(render_picture_tests
   render_camera_test.cpp
   render_command_test.cpp
   render_framebuffer_test.cpp
+  render_geometry_test.cpp
   render_interrupt_test.cpp
   render_output_shader_test.cpp
   render_regression_test.cpp
