@@ -18,6 +18,7 @@
 #include "engine/host/thread_context.h"
 #include "engine/render/camera_model.h"
 #include "engine/refine/refine_scene.h"
+#include "engine/render/displacement_shading.h"
 #include "engine/render/embree_scene.h"
 #include "engine/render/framebuffers.h"
 #include "engine/render/image.h"
@@ -208,9 +209,25 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
         log_message(LogLevel::error, "Embree could not create a device");
         return false;
     }
-    // Free-form and subdivision surfaces to triangles, once per object (engine/refine).
+    // Shader _init runs before displacement, which calls shaders; rays traced before the
+    // Embree scene exists leave an empty world (the runtime's default trace hooks).
+    ThreadContext main_ctx;
+    if (!runtime.init_shaders(main_ctx)) {
+        runtime.exit_shaders(main_ctx);
+        return false;
+    }
+    struct ExitShaders {
+        ShaderRuntime& runtime;
+        ThreadContext& ctx;
+        ~ExitShaders() { runtime.exit_shaders(ctx); }
+    } exit_shaders{runtime, main_ctx};
+
+    // Free-form and subdivision surfaces to triangles and displaced geometry moved, once per
+    // object (engine/refine), before the Embree scene is built from them.
     const uint32_t errors_before = diags.error_count();
-    const RefinedScene refined = refine_scene(flat, diags);
+    const RefinedScene refined = refine_scene(flat, diags, [&](const Object& o, const Placement& p) {
+        return make_shader_displacer(runtime, main_ctx, o, p);
+    });
     if (diags.error_count() != errors_before) return false;
     EmbreeScene scene(device.device, db, flat, diags, {}, &refined);
     if (!scene.build()) return false;
@@ -237,11 +254,6 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
     Renderer renderer(runtime, scene, camera, settings);
     runtime.set_trace_hooks(renderer.hooks());
 
-    ThreadContext main_ctx;
-    if (!runtime.init_shaders(main_ctx)) {
-        runtime.exit_shaders(main_ctx);
-        return false;
-    }
     rusage usage_before{};
     getrusage(RUSAGE_SELF, &usage_before);
     FrameImage image;
@@ -281,8 +293,7 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
     // A stopped render still writes what it has (the outputs are replaced atomically). Output
     // shaders run before the shaders' _exit.
     const bool written = !crashed && write_outputs(*flat.camera, image, oo, diags);
-    runtime.exit_shaders(main_ctx);
-    return rendered && written;
+    return rendered && written;  // exit_shaders runs the shaders' _exit now
 }
 
 }  // namespace mirage

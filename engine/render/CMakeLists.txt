@@ -1,6 +1,7 @@
 # render/: the ray tracer: Embree geometry, camera rays, images and the render loop.
 add_library(mirage_render STATIC
   camera_model.cpp
+  displacement_shading.cpp
   embree_scene.cpp
   framebuffers.cpp
   image.cpp

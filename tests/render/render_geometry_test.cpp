@@ -68,5 +68,22 @@ TEST(RefinedGeometry, DegenerateSubdivisionFacesAreLeftOutWithALocatedWarning) {
     EXPECT_NE(r.output.find("geometry  32 triangles"), std::string::npos) << r.output;  // the quad, level 2
 }
 
+TEST(RefinedGeometry, DisplacementByAKnownTextureMovesTheHitPoint) {
+    const fs::path dir = scratch() / "displace";
+    fs::create_directories(dir);
+    const RunResult r = run_mirage({kScenes + "displace_plane.mi", "--threads", "2"}, dir.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("geometry  512 triangles"), std::string::npos) << r.output;  // 2 x 4^4
+    OIIO::ImageBuf z((dir / "displace_plane_z.exr").string());
+    ASSERT_TRUE(z.read(0, 0, true, OIIO::TypeDesc::FLOAT)) << z.geterror();
+    for (int y : {10, 16, 21}) {
+        EXPECT_NEAR(at(z, 12, y, 0), 5, 1e-4) << "row " << y;      // x = -0.5: not displaced
+        EXPECT_NEAR(at(z, 20, y, 0), 4.75, 1e-4) << "row " << y;   // x = +0.5: raised 0.25
+        // Pixel 15 covers the ramp: its sample (wherever it falls) sees a height in between.
+        EXPECT_GT(at(z, 15, y, 0), 4.75 + 1e-3) << "row " << y;
+        EXPECT_LT(at(z, 15, y, 0), 5 - 1e-3) << "row " << y;
+    }
+}
+
 }  // namespace
 }  // namespace mirage::test
