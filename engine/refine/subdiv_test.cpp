@@ -7,6 +7,10 @@
 
 #include <cmath>
 
+#include <opensubdiv/bfr/refinerSurfaceFactory.h>
+#include <opensubdiv/bfr/surface.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+
 #include "engine/scene/elements.h"
 #include "parser/reader.h"
 
@@ -204,6 +208,95 @@ TEST(Subdivision, LevelsFollowTheCriteriaAndTheTriangleBound) {
     ASSERT_TRUE(bounded.ok);
     EXPECT_TRUE(bounded.has_warning("subdivision"));
     EXPECT_EQ(bounded.meshes[0].triangle_count(), 6u * 64u * 2u);  // level 3: 768 <= 1000 < 3072
+}
+
+// A bumpy 3 x 3 grid of quads with a boundary, a crease of sharpness 2 across it and an
+// infinitely sharp interior corner: every base vertex's limit position, as OpenSubdiv's Bfr
+// evaluates it at the face corners (an independent code path: patches, not the refiner's limit
+// masks), is a vertex of mirage's refined mesh.
+TEST(Subdivision, CreaseAndBoundaryMeshMatchesOpenSubdivsBfrEvaluation) {
+    namespace Far = OpenSubdiv::Far;
+    namespace Bfr = OpenSubdiv::Bfr;
+    namespace Sdc = OpenSubdiv::Sdc;
+    std::vector<float> pos;
+    std::string vectors, vertices, faces;
+    for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 4; ++i) {
+            const float h = float((i * j + i) % 3) * 0.3f;
+            pos.insert(pos.end(), {float(i), float(j), h});
+            vectors += std::to_string(i) + " " + std::to_string(j) + " " + std::to_string(h) + "\n";
+            vertices += "v " + std::to_string(j * 4 + i) + (j * 4 + i == 5 ? " corner" : "") + " ";
+        }
+    std::vector<int> sizes, verts;
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) {
+            const int q[4] = {j * 4 + i, j * 4 + i + 1, (j + 1) * 4 + i + 1, (j + 1) * 4 + i};
+            sizes.push_back(4);
+            verts.insert(verts.end(), q, q + 4);
+            // Edge 2 of the faces in row 0 lies on y = 1: sharpness 2 there.
+            faces += "p " + std::to_string(q[0]) + " " + std::to_string(q[1]) + " " + std::to_string(q[2]) + " " +
+                     std::to_string(q[3]) + (j == 0 ? " crease 0 0 2 0" : "") + "\n";
+        }
+    Refined r("object \"obj\" visible on\n group\n" + vectors + vertices + "\n ccmesh \"cc\" polygon 9 vertex 16\n" +
+              faces + " end ccmesh\n approximate ccmesh parametric 4 \"cc\"\n end group\nend object\n");
+    ASSERT_TRUE(r.ok);
+    ASSERT_EQ(r.meshes.size(), 1u);
+
+    // The same mesh described to OpenSubdiv directly.
+    Far::TopologyDescriptor desc;
+    desc.numVertices = 16;
+    desc.numFaces = 9;
+    desc.numVertsPerFace = sizes.data();
+    desc.vertIndicesPerFace = verts.data();
+    const int crease[6] = {4, 5, 5, 6, 6, 7};
+    const float weights[3] = {2, 2, 2};
+    desc.numCreases = 3;
+    desc.creaseVertexIndexPairs = crease;
+    desc.creaseWeights = weights;
+    const int corner[1] = {5};
+    const float corner_weight[1] = {10};
+    desc.numCorners = 1;
+    desc.cornerVertexIndices = corner;
+    desc.cornerWeights = corner_weight;
+    Sdc::Options sdc;
+    sdc.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
+    std::unique_ptr<Far::TopologyRefiner> refiner(Far::TopologyRefinerFactory<Far::TopologyDescriptor>::Create(
+        desc, Far::TopologyRefinerFactory<Far::TopologyDescriptor>::Options(Sdc::SCHEME_CATMARK, sdc)));
+    ASSERT_TRUE(refiner);
+    Bfr::RefinerSurfaceFactory<> factory(*refiner);
+    Bfr::Surface<float> surface;
+    const Bfr::Surface<float>::PointDescriptor point(3);
+    const float corners[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    int checked = 0;
+    for (int f = 0; f < 9; ++f) {
+        ASSERT_TRUE(factory.InitVertexSurface(f, &surface));
+        std::vector<float> patch(size_t(surface.GetNumPatchPoints()) * 3);
+        surface.PreparePatchPoints(pos.data(), point, patch.data(), point);
+        for (int c = 0; c < 4; ++c) {
+            float P[3];
+            surface.Evaluate(corners[c], patch.data(), point, P);
+            const RefinedMesh& m = r.meshes[0];
+            const float* v = m.vertex_data.data();  // the nearest refined vertex
+            double best = 1e30;
+            for (uint32_t k = 0; k < m.vertex_count(); ++k) {
+                const float* q = m.vertex_data.data() + size_t(k) * m.floats_per_vertex();
+                const double d = std::hypot(q[0] - P[0], q[1] - P[1], q[2] - P[2]);
+                if (d < best) best = d, v = q;
+            }
+            EXPECT_LT(best, 2e-6) << "face " << f << " corner " << c << ": Bfr (" << P[0] << ", " << P[1] << ", "
+                                  << P[2] << "), nearest (" << v[0] << ", " << v[1] << ", " << v[2] << ")";
+            ++checked;
+        }
+    }
+    EXPECT_EQ(checked, 36);
+    // The infinitely sharp corner stays where it is.
+    EXPECT_TRUE([&] {
+        for (uint32_t k = 0; k < r.meshes[0].vertex_count(); ++k) {
+            const float* q = r.meshes[0].vertex_data.data() + size_t(k) * r.meshes[0].floats_per_vertex();
+            if (std::hypot(q[0] - 1, q[1] - 1, q[2] - pos[5 * 3 + 2]) < 1e-6) return true;
+        }
+        return false;
+    }());
 }
 
 TEST(Subdivision, InvalidTopologyIsALocatedError) {
