@@ -41,3 +41,9 @@ add_executable(bench_render bench_render.cpp ray_replay.cpp)
 target_link_libraries(bench_render PRIVATE mirage::parser mirage::host mirage::render mirage::dep::tbb CLI11::CLI11)
 mirage_shader_host(bench_render)
 mirage_target_warnings(bench_render)
+
+# Tessellation throughput and memory per triangle of engine/refine (bench_refine.cpp), with the
+# Embree BVH those triangles need. Measured by hand, never run by CI.
+add_executable(bench_refine bench_refine.cpp)
+target_link_libraries(bench_refine PRIVATE mirage::parser mirage::refine mirage::dep::embree)
+mirage_target_warnings(bench_refine)
