@@ -35,6 +35,9 @@ struct TraceHooks {
     // `pos` and texture space `space`'s coordinates at them `tex`. False: no hit, no such space,
     // or no renderer (null hook). Used for texture footprints (api_textures.cpp).
     miBoolean (*triangle_texture)(void* self, const miState* state, int space, miVector pos[3], miVector tex[3]) = nullptr;
+    // The hit triangle's per-vertex data (mi_tri_vectors; which: 'p', 'n', 't', 'u', 'v', 'm'),
+    // object space. False: no hit, no such data, or no renderer (null hook).
+    miBoolean (*triangle_vectors)(void* self, const miState* state, int which, int space, miVector out[3]) = nullptr;
 };
 
 // Hooks for a world without geometry (see above). They need the runtime of the state's thread.

@@ -625,33 +625,68 @@ void EmbreeScene::fill_state(const RTCRayHit& rh, miState& state, HitStorage& st
     if (num_textures) *num_textures = textures;
 }
 
-bool EmbreeScene::triangle_texture(const void* pri, int pri_idx, int space, miVector pos[3], miVector tex[3]) {
-    if (!pri || pri_idx < 0 || space < 0 || space >= MAX_TEX) return false;
+bool EmbreeScene::triangle_vectors(const void* pri, int pri_idx, int which, int space, miVector out[3]) {
+    if (!pri || pri_idx < 0) return false;
     const Geometry& geo = *static_cast<const Geometry*>(pri);
     const size_t prim = size_t(pri_idx);
     if (prim >= geo.triangles) return false;
+    const bool per_space = which == 't' || which == 'u' || which == 'v';
+    if (per_space && (space < 0 || space >= MAX_TEX)) return false;
     if (geo.group) {
         const Group& g = *geo.group;
         const VertexLayout& L = g.layout;
-        if (space >= int(L.tex)) return false;
         const uint32_t stride = L.stride(), per_tex = L.tex_bump ? 3u : 1u;
-        const uint32_t slot = 1u + L.normal + L.deriv + uint32_t(space) * per_tex;
-        for (size_t k = 0; k < 3; ++k) {
-            pos[k] = to_mi(to_v3(g.vectors[geo.positions[prim * 3 + k]]));
-            tex[k] = to_mi(to_v3(g.vectors[g.vertices[size_t(geo.vertices[prim * 3 + k]) * stride + slot]]));
+        uint32_t slot = 0;
+        switch (which) {
+            case 'p': slot = 0; break;
+            case 'n':
+                if (!L.normal) return false;
+                slot = 1;
+                break;
+            case 't': case 'u': case 'v':
+                if (space >= int(L.tex) || (which != 't' && !L.tex_bump)) return false;
+                slot = 1u + L.normal + L.deriv + uint32_t(space) * per_tex + (which == 'u' ? 1u : which == 'v' ? 2u : 0u);
+                break;
+            case 'm':
+                if (!L.motion) return false;
+                slot = 1u + L.normal + L.deriv + L.tex * per_tex;
+                break;
+            default: return false;
         }
+        for (size_t k = 0; k < 3; ++k)
+            out[k] = to_mi(to_v3(g.vectors[g.vertices[size_t(geo.vertices[prim * 3 + k]) * stride + slot]]));
         return true;
     }
-    if (uint32_t(space) >= geo.tex_count) return false;
+    // Trilists and refined meshes: float attributes at known offsets.
+    uint32_t offset = 0, dims = 3;
+    switch (which) {
+        case 'p': offset = 0; break;
+        case 'n':
+            if (geo.normal == kAbsent) return false;
+            offset = geo.normal;
+            break;
+        case 't':
+            if (uint32_t(space) >= geo.tex_count) return false;
+            offset = geo.tex_offset[space], dims = geo.tex_dim[space];
+            break;
+        case 'm':
+            if (geo.motion == kAbsent) return false;
+            offset = geo.motion;
+            break;
+        default: return false;  // no bump bases in these
+    }
     const uint32_t* tri = geo.index + prim * geo.per_triangle;
     for (int k = 0; k < 3; ++k) {
-        const float* tv = geo.vertex + size_t(tri[k]) * geo.per_vertex;
-        pos[k] = {tv[0], tv[1], tv[2]};
+        const float* tv = geo.vertex + size_t(tri[k]) * geo.per_vertex + offset;
         float t[3] = {0, 0, 0};
-        for (uint32_t d = 0; d < geo.tex_dim[space] && d < 3; ++d) t[d] = tv[geo.tex_offset[space] + d];
-        tex[k] = {t[0], t[1], t[2]};
+        for (uint32_t d = 0; d < dims && d < 3; ++d) t[d] = tv[d];
+        out[k] = {t[0], t[1], t[2]};
     }
     return true;
+}
+
+bool EmbreeScene::triangle_texture(const void* pri, int pri_idx, int space, miVector pos[3], miVector tex[3]) {
+    return triangle_vectors(pri, pri_idx, 't', space, tex) && triangle_vectors(pri, pri_idx, 'p', 0, pos);
 }
 
 }  // namespace mirage

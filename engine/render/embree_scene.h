@@ -91,6 +91,11 @@ public:
     // space: its corners and texture space `space`'s coordinates at them (x, y, z; missing
     // components 0). False for another kind of primitive or a space the triangle does not have.
     static bool triangle_texture(const void* pri, int pri_idx, int space, miVector pos[3], miVector tex[3]);
+    // Per-vertex data of a hit's triangle in its object's space (mi_tri_vectors): `which` 'p'
+    // positions, 'n' normals, 't' texture space `space`, 'u' / 'v' its bump basis vectors
+    // (polygon groups with bump vectors), 'm' the first motion vectors. False when the triangle
+    // has no such data.
+    static bool triangle_vectors(const void* pri, int pri_idx, int which, int space, miVector out[3]);
 
 private:
     struct Impl;

@@ -310,6 +310,21 @@ TEST(EmbreeScene, InterpolatedNormalsTexturesAndBumpAtTheCentre) {
     EXPECT_VEC(s.state.tex_list[1], 6, 6, 16.0 / 3, 1e-5);
     EXPECT_VEC(s.state.bump_x_list[0], 2.0 / 3, 1.0 / 3, 0, 1e-6);
     EXPECT_VEC(s.state.bump_y_list[0], 1.0 / 3, 2.0 / 3, 0, 1e-6);
+    // mi_tri_vectors' data: the triangle's corners as the file gives them (object space).
+    miVector v[3];
+    ASSERT_TRUE(EmbreeScene::triangle_vectors(s.state.pri, s.state.pri_idx, 'p', 0, v));
+    EXPECT_VEC(v[0], 0, 0, 0, 0);
+    EXPECT_VEC(v[1], 3, 0, 0, 0);
+    EXPECT_VEC(v[2], 0, 3, 0, 0);
+    ASSERT_TRUE(EmbreeScene::triangle_vectors(s.state.pri, s.state.pri_idx, 'n', 0, v));
+    EXPECT_VEC(v[0], 1, 0, 1, 0);
+    ASSERT_TRUE(EmbreeScene::triangle_vectors(s.state.pri, s.state.pri_idx, 't', 1, v));
+    EXPECT_VEC(v[2], 5, 8, 6, 0);
+    ASSERT_TRUE(EmbreeScene::triangle_vectors(s.state.pri, s.state.pri_idx, 'v', 0, v));
+    EXPECT_VEC(v[2], 1, 0, 0, 0);
+    EXPECT_FALSE(EmbreeScene::triangle_vectors(s.state.pri, s.state.pri_idx, 't', 2, v));  // no third space
+    EXPECT_FALSE(EmbreeScene::triangle_vectors(s.state.pri, s.state.pri_idx, 'm', 0, v));  // no motion
+    EXPECT_FALSE(EmbreeScene::triangle_vectors(s.state.pri, s.state.pri_idx, 'q', 0, v));
     // From below both normals flip.
     ASSERT_TRUE(s.trace(1, 1, -4, 0, 0, 1));
     EXPECT_VEC(s.state.normal, -k / 3, -k / 3, -k, 1e-6);

@@ -61,6 +61,9 @@ TraceHooks Renderer::hooks() {
     h.triangle_texture = [](void*, const miState* state, int space, miVector pos[3], miVector tex[3]) -> miBoolean {
         return state && EmbreeScene::triangle_texture(state->pri, state->pri_idx, space, pos, tex) ? miTRUE : miFALSE;
     };
+    h.triangle_vectors = [](void*, const miState* state, int which, int space, miVector out[3]) -> miBoolean {
+        return state && EmbreeScene::triangle_vectors(state->pri, state->pri_idx, which, space, out) ? miTRUE : miFALSE;
+    };
     return h;
 }
 

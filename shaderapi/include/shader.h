@@ -81,7 +81,7 @@
  *                  supported" (a warning, once per function): photons and photon storage,
  *                  irradiance and final gathering, mi_call_{photon,photonvol}_material,
  *                  mi_choose_scatter_type, phenomenon cloning and cache flushing,
- *                  mi_tri_vectors, mi_ray_falloff, mi_ray_offset, mi_texture_interpolate,
+ *                  mi_ray_falloff, mi_ray_offset,
  *                  mi_db_access_type/mi_db_type/mi_db_size, mi_shader_info.
  *
  * Deliberately NOT declared (sources using them fail to compile, which is better than a silent
@@ -752,8 +752,7 @@ miBoolean mi_lookup_vector_texture_x(miVector *result, miState *state, miTag tex
  * height in texels (finest level) and NULL; a shader texture's 0 x 0 and its parameters. */
 void mi_texture_info(miTag tex, int *xres, int *yres, void **paras);
 
-/* ---- 8.5 Filtered texture lookups [textures, except mi_texture_interpolate, mi_tri_vectors:
- *      unsupported] ---------------------------------------------------------------------- */
+/* ---- 8.5 Filtered texture lookups and the hit triangle [textures] ------------------------ */
 
 /* Elliptical filter settings of mi_lookup_filter_color_texture. Field types [assumed]. */
 typedef struct miTexfilter {
@@ -781,9 +780,14 @@ miBoolean mi_texture_filter_project(miVector p[3], miVector t[3], miState *state
 /* st from three projected points: row 0 = t[1] - t[0], row 1 = t[2] - t[0], row 2 = (0 0 1 0),
  * row 3 = (t[0], 1); p is not used. miFALSE when the two rows are parallel (st still set). */
 miBoolean mi_texture_filter_transform(miMatrix st, miVector p[3], miVector t[3]);
+/* The texture coordinates of texture space `space` at the hit, as interpolated into
+ * state->tex_list: result[0..2] (three scalars) [assumed]. miFALSE (zeros) without that space. */
 miBoolean mi_texture_interpolate(miState *state, miUint space, miScalar *result);
-/* Per-vertex data of the hit triangle (which: kind of data, ntex: texture space). The vectors
- * are valid only until the next mi_eval or trace call. */
+/* Per-vertex data of the hit triangle, in object space, one vector per corner in a, b, c
+ * (bary[0..2] weight them): which = 'p' positions, 'n' normals, 't' texture space ntex, 'u' and
+ * 'v' its bump basis vectors, 'm' the first motion vectors [assumed codes]. miFALSE (NULL
+ * pointers) without a hit triangle or that data. The vectors are valid only until the next
+ * mi_eval or trace call. */
 miBoolean mi_tri_vectors(miState *state, int which, int ntex, miVector **a, miVector **b,
                          miVector **c);
 /* Internal-space vectors spanning one raster pixel (in raster x and y) at the hit, on the

@@ -291,6 +291,39 @@ void mi_texture_info(miTag tex, int* xres, int* yres, void** paras) {
 
 // One raster pixel at the hit as two internal-space vectors on the tangent plane (see
 // raster_unit above). False (zero vectors) without a hit or a camera.
+// The three vectors live in the thread's arena until the shading point is done (the header
+// promises them until the next mi_eval or trace call).
+miBoolean mi_tri_vectors(miState* state, int which, int ntex, miVector** a, miVector** b, miVector** c) {
+    if (a) *a = nullptr;
+    if (b) *b = nullptr;
+    if (c) *c = nullptr;
+    const ShaderRuntime* rt = runtime_of(state);
+    ThreadContext* ctx = context_of(state);
+    if (!rt || !ctx || !rt->trace_hooks().triangle_vectors) return miFALSE;
+    miVector v[3];
+    if (!rt->trace_hooks().triangle_vectors(rt->trace_hooks().self, state, which, ntex, v)) return miFALSE;
+    auto* out = static_cast<miVector*>(ctx->arena.allocate(3 * sizeof(miVector), alignof(miVector)));
+    for (int i = 0; i < 3; ++i) out[i] = v[i];
+    if (a) *a = &out[0];
+    if (b) *b = &out[1];
+    if (c) *c = &out[2];
+    return miTRUE;
+}
+
+// The texture coordinates of space `space` at the hit, as the renderer interpolated them into
+// tex_list: three scalars [assumed: mental ray's own semantics are not in our sources].
+miBoolean mi_texture_interpolate(miState* state, miUint space, miScalar* result) {
+    const StateData* sd = state && state->cache ? static_cast<const StateData*>(state->cache) : nullptr;
+    if (!result) return miFALSE;
+    if (!sd || int(space) >= sd->num_textures || !state->tex_list) {
+        result[0] = result[1] = result[2] = 0;
+        return miFALSE;
+    }
+    const miVector& t = state->tex_list[space];
+    result[0] = t.x, result[1] = t.y, result[2] = t.z;
+    return miTRUE;
+}
+
 miBoolean mi_raster_unit(miState* state, miVector* x, miVector* y) {
     const ShaderRuntime* rt = runtime_of(state);
     miVector dx{0, 0, 0}, dy{0, 0, 0};

@@ -1,12 +1,11 @@
 // The host functions shader.h declares [unsupported]: photons and photon storage, irradiance
-// and final gathering, mi_texture_interpolate, mi_tri_vectors, the
-// mi_call_photon(vol)_material variants, scatter-type choice, phenomenon cloning and cache
+// and final gathering, the mi_call_photon(vol)_material variants, scatter-type choice, phenomenon cloning and cache
 // flushing, and a few database and geometry queries. They exist so that shader libraries
 // referencing them load. Each call reports the function once
 // per process (mirage::report_unsupported deduplicates) and returns the "nothing" answer:
 // miFALSE, 0, NULL or miNULLTAG; colour results become black (0, 0, 0, 0) and other outputs
 // whose size is known are zeroed. Inputs (photon energies, directions, values to store) are
-// left alone, as are outputs of unknown size (mi_texture_interpolate).
+// left alone.
 #include <cstring>
 
 #include "engine/host/host_log.h"
@@ -53,19 +52,6 @@ miBoolean mi_ray_offset(const miState*, double* offset) {
     return miFALSE;
 }
 
-// ---- 8.5 Textures --------------------------------------------------------------------------
-
-miBoolean mi_texture_interpolate(miState*, miUint, miScalar*) {
-    mirage::report_unsupported("mi_texture_interpolate");
-    return miFALSE;
-}
-miBoolean mi_tri_vectors(miState*, int, int, miVector** a, miVector** b, miVector** c) {
-    mirage::report_unsupported("mi_tri_vectors");
-    set_zero(a);
-    set_zero(b);
-    set_zero(c);
-    return miFALSE;
-}
 // ---- 8.9 Scatter type ----------------------------------------------------------------------
 
 // miRAY_NONE: "no scattering chosen" [assumed; mental ray would return a miPHOTON_* type].
