@@ -1,0 +1,15 @@
+# Builds checker_texture.so against an installed mirage, with nothing but its CMake package:
+#
+#     cmake -S . -B build -DCMAKE_PREFIX_PATH=<mirage prefix>
+#     cmake --build build
+#     cmake --install build --prefix <mirage prefix>    # then `mirage scene.mi` needs no flags
+#
+# Without installing: mirage -L build/lib/mirage/shaders -I build/share/mirage/include scene.mi
+cmake_minimum_required(VERSION 3.20)
+project(checker_texture LANGUAGES C)
+
+find_package(mirage 0.1 CONFIG REQUIRED)
+
+mirage_add_shader_library(checker_texture
+  SOURCES checker_texture.c
+  DECLARATIONS checker_texture.mi)
