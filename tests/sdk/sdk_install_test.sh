@@ -9,10 +9,18 @@
 #   4. the same example built with its CMakeLists.txt (find_package(mirage) +
 #      mirage_add_shader_library), installed into the moved prefix, rendered with no flags;
 #   5. both pictures must be the scene's constant colour (0.25, 0.5, 0.75, 1) in every pixel
-#      (oiiotool --stats: the minimum and the maximum of every channel).
+#      (oiiotool --stats: the minimum and the maximum of every channel);
+#   6. every other example of sdk/examples, from the moved prefix's share/mirage/examples/sdk:
+#      all of them built in one CMake project (each folder's CMakeLists.txt, added with
+#      add_subdirectory, so find_package(mirage) runs in each), and each with its own Makefile
+#      and pkg-config (two at a time); only the DLLEXPORT entry points exported;
+#   7. each example's scene rendered with the moved mirage against each build (-L/-I), and its
+#      picture checked against the values derived by hand in the scene's head comment
+#      (oiiotool --printstats over pixel regions: every pixel within a tolerance).
 set -euo pipefail
+script_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 
-build_dir= config= source_dir= work= keep= cmake=cmake generator= cc=cc oiiotool=oiiotool pkg_config=pkg-config make=make
+build_dir= config= source_dir= work= keep= cmake=cmake generator= cc=cc cxx=c++ oiiotool=oiiotool pkg_config=pkg-config make=make
 while (($#)); do
   case $1 in
     --build-dir) build_dir=$2 ;;
@@ -22,6 +30,7 @@ while (($#)); do
     --cmake) cmake=$2 ;;
     --generator) generator=$2 ;;
     --cc) cc=$2 ;;
+    --cxx) cxx=$2 ;;
     --oiiotool) oiiotool=$2 ;;
     --pkg-config) pkg_config=$2 ;;
     --make) make=$2 ;;
@@ -31,7 +40,7 @@ while (($#)); do
   shift 2
 done
 [[ -n $build_dir && -n $source_dir ]] || { echo "sdk test: --build-dir and --source-dir are required" >&2; exit 2; }
-for tool in "$cmake" "$cc" "$oiiotool" "$pkg_config" "$make"; do
+for tool in "$cmake" "$cc" "$cxx" "$oiiotool" "$pkg_config" "$make"; do
   if [[ -z $tool ]] || ! command -v "$tool" >/dev/null 2>&1; then
     echo "sdk test: a required tool is missing ('$tool'; scripts/install-deps.sh installs them)" >&2
     exit 1
@@ -73,7 +82,8 @@ for f in bin/mirage lib/mirage/shaders/base.so share/mirage/include/base.mi \
          lib/cmake/mirage/mirageTargets.cmake lib/cmake/mirage/mirageShaderLibrary.cmake \
          lib/pkgconfig/mirage-shader.pc share/mirage/examples/cornell_mi3.mi \
          share/mirage/examples/sdk/constant_material/constant_material.c \
-         share/doc/mirage/README.md share/doc/mirage/shader-sdk.md; do
+         share/mirage/examples/sdk/README.md \
+         share/doc/mirage/README.md share/doc/mirage/shader-sdk.md share/doc/mirage/shader-authors-guide.md; do
   [[ -e $prefix/$f ]] || fail "missing from the installation: $f"
 done
 [[ -x $prefix/bin/mirage ]] || fail "bin/mirage is not executable"
@@ -162,6 +172,9 @@ check_exports "$work/cmake-build/lib/mirage/shaders/constant_material.so"
 "$prefix/bin/mirage" "$work/scene/scene.mi" -o "$work/cmake.exr" -v 2 \
   || fail "rendering with the installed example library (no flags) failed"
 check_colour "$work/cmake.exr"
+
+# Steps 6 and 7: the other examples (a file of its own: the list and each picture's numbers).
+source "$script_dir/sdk_examples.sh"
 
 cd /
 if [[ -n $keep ]]; then
