@@ -13,6 +13,8 @@ PACKAGES=(
   libembree-dev libopenimageio-dev openimageio-tools libopencolorio-dev libosd-dev libtbb-dev
   # command line, tests and benchmarks
   libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
+  # the API reference (cmake --build build --target docs)
+  doxygen
 )
 
 # One dpkg-query call for all of them: "name status" per installed or known package ("ii" =

@@ -39,3 +39,30 @@ if(MIRAGE_BUILD_TESTS)
             ${CMAKE_CURRENT_SOURCE_DIR}/tests/example_shader.c
             -o ${CMAKE_CURRENT_BINARY_DIR}/example_shader_strict.so)
 endif()
+
+# The API reference: Doxygen over include/, read through doc/doxygen_filter.sed (the headers use
+# plain C comments). `cmake --build build --target docs` writes build/docs/api/{html,xml}; any
+# Doxygen warning fails it.
+find_package(Doxygen QUIET)
+if(DOXYGEN_FOUND)
+  set(MIRAGE_DOCS_OUTPUT_DIR ${PROJECT_BINARY_DIR}/docs/api)
+  set(MIRAGE_SHADERAPI_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  set(MIRAGE_DOXYGEN_FILTER ${CMAKE_CURRENT_SOURCE_DIR}/doc/doxygen_filter.sed)
+  configure_file(doc/Doxyfile.in ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile @ONLY)
+  # A fresh tree each time: pages of removed declarations must not linger.
+  add_custom_target(docs
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${MIRAGE_DOCS_OUTPUT_DIR}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${MIRAGE_DOCS_OUTPUT_DIR}
+    COMMAND ${DOXYGEN_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    COMMENT "Doxygen: the shader API reference in ${MIRAGE_DOCS_OUTPUT_DIR}"
+    VERBATIM)
+  if(MIRAGE_BUILD_TESTS)
+    add_test(NAME docs.api_reference
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/doc/api_reference_test.sh
+              --cmake ${CMAKE_COMMAND} --build-dir ${PROJECT_BINARY_DIR} --output-dir ${MIRAGE_DOCS_OUTPUT_DIR})
+    set_tests_properties(docs.api_reference PROPERTIES LABELS "docs;sdk" TIMEOUT 120 RUN_SERIAL ON)
+  endif()
+else()
+  message(STATUS "doxygen not found (scripts/install-deps.sh installs it): no docs target")
+endif()
