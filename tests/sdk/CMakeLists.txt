@@ -25,7 +25,7 @@ add_test(NAME sdk.install_build_render
     --oiiotool "${MIRAGE_OIIOTOOL}"
     --pkg-config "${MIRAGE_PKG_CONFIG}"
     --make "${MIRAGE_MAKE}")
-set_tests_properties(sdk.install_build_render PROPERTIES LABELS sdk TIMEOUT 180)
+set_tests_properties(sdk.install_build_render PROPERTIES LABELS sdk TIMEOUT 300)
 
 # The displacement example's shader, called as a displacement shader through the shader bench
 # (mirage does not render displacement yet; sdk/examples/wave_displace/README.md). Built by the

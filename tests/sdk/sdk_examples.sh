@@ -42,25 +42,38 @@ check_example_exports() {  # example library
   [[ $got == "$want" ]] || fail "$2 exports '$got', expected the entry points '$want' only"
 }
 
+# dump_pixels IMAGE...: every pixel of each image into IMAGE.pixels ("Pixel (x, y): r g b a"
+# lines), with one oiiotool run for all of them (starting it costs more than reading 64 x 64).
+dump_pixels() {
+  "$oiiotool" --dumpdata "$@" >"$work/pixels.txt" 2>&1 || { cat "$work/pixels.txt"; fail "oiiotool cannot read the pictures"; }
+  awk '$1 != "Pixel" { file = $1 ".pixels"; printf "" > file; next } { print > file }' "$work/pixels.txt"
+}
 # expect IMAGE WxH+X+Y R G B A [TOL]: every pixel of the region is (R, G, B, A) within TOL
-# (default 1e-3): the region's Min and Max of each channel.
+# (default 1e-3), read from IMAGE.pixels.
 expect() {
-  local image=$1 region=$2 r=$3 g=$4 b=$5 a=$6 tol=${7:-1e-3} stats
-  stats=$("$oiiotool" "$image" --crop "$region" --printstats 2>&1) || fail "oiiotool cannot read $image: $stats"
-  awk -v want="$r $g $b $a" -v tol="$tol" -v where="$image $region" '
-    BEGIN { split(want, w, " ") }
-    $1 == "Stats" && ($2 == "Min:" || $2 == "Max:") {
-      seen++
+  local image=$1 region=$2 r=$3 g=$4 b=$5 a=$6 tol=${7:-1e-3} dump=$1.pixels
+  [[ -f $dump ]] || fail "no pixels of $image (was it rendered?)"
+  awk -v want="$r $g $b $a" -v tol="$tol" -v region="$region" -v where="$image $region" '
+    BEGIN {
+      split(want, w, " ")
+      split(region, p, /[x+]/); x0 = p[3]; y0 = p[4]; x1 = x0 + p[1]; y1 = y0 + p[2]
+    }
+    $1 == "Pixel" {
+      x = $2; y = $3; gsub(/[(,]/, "", x); gsub(/[):]/, "", y); x += 0; y += 0
+      if (x < x0 || x >= x1 || y < y0 || y >= y1) next
+      n++
       for (c = 1; c <= 4; ++c) {
-        v = $(c + 2) + 0
-        if (v < w[c] - tol || v > w[c] + tol) {
-          printf "sdk test: %s: channel %s %s %s, expected %s (tolerance %s)\n", where, substr("RGBA", c, 1), $2, v, w[c], tol > "/dev/stderr"
-          bad = 1
+        v = $(c + 3) + 0
+        if ((v < w[c] - tol || v > w[c] + tol) && bad < 4) {
+          printf "sdk test: %s: pixel (%d, %d) channel %s is %s, expected %s (tolerance %s)\n", where, x, y, substr("RGBA", c, 1), v, w[c], tol > "/dev/stderr"
+          bad++
         }
       }
     }
-    END { if (seen != 2) { print "sdk test: no statistics for " where > "/dev/stderr"; bad = 1 } exit bad }' <<<"$stats" \
-    || fail "$image: region $region is not ($r, $g, $b, $a)"
+    END {
+      if (n != p[1] * p[2]) { printf "sdk test: %s: %d pixels read, expected %d\n", where, n, p[1] * p[2] > "/dev/stderr"; bad = 1 }
+      exit bad > 0
+    }' "$dump" || fail "$image: region $region is not ($r, $g, $b, $a)"
 }
 # expect_pixel IMAGE X Y AWK-EXPR: the pixel is, within 1e-3, the colour the awk expression
 # prints ("r g b a" from the pixel centre's plane coordinates px, py, its raster position rx, ry,
@@ -162,7 +175,14 @@ printf '%s\n' "${examples[@]}" |
     "$make" -C "$work/examples-make/{}" CC="$cc" CXX="$cxx" PKG_CONFIG="$pkg_config" \
     >"$work/examples-make.log" 2>&1 || { cat "$work/examples-make.log"; fail "make failed for an example"; }
 
-step "render and check every example, with both builds"
+step "render every example with both builds (two at a time)"
+# The scenes name their outputs relative to the current folder: each render runs in its own.
+render_example() {  # example kind libdir midir out
+  (cd "$5" && "$prefix/bin/mirage" -L "$3" -I "$4" "$work/scenes/$1/scene.mi" -v 2) >"$5/render.log" 2>&1 \
+    || echo "$1 ($2 build)" >>"$work/render-failures"
+}
+: >"$work/render-failures"
+running=0
 for ex in "${examples[@]}"; do
   lib=${example_lib[$ex]}
   # The scene in a folder of its own (the scene's folder is searched first for `link`).
@@ -174,10 +194,25 @@ for ex in "${examples[@]}"; do
     check_example_exports "$ex" "$libdir/$lib.so"
     out=$work/out/$kind/$ex
     mkdir -p "$out"
-    # The scenes name their outputs relative to the current folder.
-    (cd "$out" && "$prefix/bin/mirage" -L "$libdir" -I "$midir" "$work/scenes/$ex/scene.mi" -v 2) \
-      >"$out/render.log" 2>&1 || { cat "$out/render.log"; fail "rendering $ex ($kind build) failed"; }
-    check_example "$ex" "$out"
+    render_example "$ex" "$kind" "$libdir" "$midir" "$out" &
+    if ((++running >= 2)); then wait -n || true; ((running--)); fi
   done
+done
+wait
+if [[ -s $work/render-failures ]]; then
+  while read -r what; do
+    ex=${what%% *}; kind=${what##*(}; kind=${kind%% *}
+    echo "--- $what:"; cat "$work/out/$kind/$ex/render.log"
+  done <"$work/render-failures"
+  fail "rendering failed: $(tr '\n' ' ' <"$work/render-failures")"
+fi
+
+step "check every picture"
+mapfile -t pictures < <(find "$work/out" -name '*.exr' | sort)
+((${#pictures[@]} == 2 * (${#examples[@]} + 1))) \
+  || fail "expected $((2 * (${#examples[@]} + 1))) pictures (vignette_output writes two), found ${#pictures[@]}"
+dump_pixels "${pictures[@]}"
+for ex in "${examples[@]}"; do
+  for kind in cmake make; do check_example "$ex" "$work/out/$kind/$ex"; done
   echo "    $ex: both builds render the expected picture"
 done

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
+#include <string>
 
 #include "engine/host/shader_bench.h"
 
@@ -18,14 +20,9 @@ const char* kScene = R"(
 link "wave_displace.so"
 $include <wave_displace.mi>
 shader "waves" "wave_displace" ("amplitude" 0.5, "frequency" 2)
-material "m" "constant_dummy" ()
+material "m"
     displace "wave_displace" ("amplitude" 0.25, "frequency" 1)
 end material
-)";
-
-// A material shader is required by `material`; this bench-only one is declared and never called.
-const char* kDummy = R"(
-declare shader color "constant_dummy" () version 1 apply material end declare
 )";
 
 class WaveDisplace : public ::testing::Test {
@@ -34,21 +31,22 @@ protected:
         ShaderBenchOptions o;
         o.library_dirs.push_back(MIRAGE_WAVE_DISPLACE_DIR);
         o.include_dirs.push_back(MIRAGE_WAVE_DISPLACE_MI_DIR);
-        o.fallback_shaders = true;  // constant_dummy has no library: a stand-in, never called
-        ASSERT_TRUE(bench.load(std::string(kDummy) + kScene)) << bench.diagnostics();
+        bench_ = std::make_unique<ShaderBench>(o);
+        ASSERT_TRUE(bench_->load(kScene)) << bench_->diagnostics();
     }
     // The state of a displacement call at object point p with normal n and texture u.
     miState& displace_state(miVector p, miVector n, float u) {
-        miState& s = bench.hit(p, n, {p.x + n.x, p.y + n.y, p.z + n.z});
+        miState& s = bench().hit(p, n, {p.x + n.x, p.y + n.y, p.z + n.z});
         s.type = miRAY_DISPLACE;
         s.tex_list[0] = {u, 0.5f, 0};
         return s;
     }
-    ShaderBench bench;
+    ShaderBench& bench() { return *bench_; }
+    std::unique_ptr<ShaderBench> bench_;
 };
 
 TEST_F(WaveDisplace, ReturnsAmplitudeTimesSineOfTheFirstTextureCoordinate) {
-    const miTag waves = bench.tag("waves");
+    const miTag waves = bench().tag("waves");
     ASSERT_NE(waves, miNULLTAG);
     // amplitude 0.5, frequency 2: 0.5 sin(4 pi u). By hand: u = 0.125 is a crest (0.5), 0.375 a
     // trough (-0.5), 0 and 0.25 nodes, 0.1 gives 0.5 sin(0.4 pi) = 0.4755283.
@@ -57,19 +55,19 @@ TEST_F(WaveDisplace, ReturnsAmplitudeTimesSineOfTheFirstTextureCoordinate) {
     for (const auto& c : cases) {
         displace_state({1, 2, 0}, {0, 0, 1}, c.u);
         miScalar d = 99;
-        ASSERT_TRUE(bench.call_shader(waves, &d, miSHADER_DISPLACE)) << "u = " << c.u;
+        ASSERT_TRUE(bench().call_shader(waves, &d, miSHADER_DISPLACE)) << "u = " << c.u;
         EXPECT_NEAR(d, c.want, 1e-6) << "u = " << c.u;
     }
 }
 
 TEST_F(WaveDisplace, DependsOnTheTextureCoordinateOnly) {
     // The same u at another point, with another normal: the same distance.
-    const miTag waves = bench.tag("waves");
+    const miTag waves = bench().tag("waves");
     miScalar a = 0, b = 0;
     displace_state({0, 0, 0}, {0, 0, 1}, 0.1f);
-    ASSERT_TRUE(bench.call_shader(waves, &a, miSHADER_DISPLACE));
+    ASSERT_TRUE(bench().call_shader(waves, &a, miSHADER_DISPLACE));
     displace_state({-3, 7, 2}, {1, 0, 0}, 0.1f);
-    ASSERT_TRUE(bench.call_shader(waves, &b, miSHADER_DISPLACE));
+    ASSERT_TRUE(bench().call_shader(waves, &b, miSHADER_DISPLACE));
     EXPECT_FLOAT_EQ(a, b);
 }
 
@@ -77,10 +75,10 @@ TEST_F(WaveDisplace, TheMaterialsDisplaceSlotHoldsItsOwnParameters) {
     // The material's displace slot, found as a displacement-capable renderer finds it.
     miState& s = displace_state({0, 0, 0}, {0, 0, 1}, 0.25f);  // amplitude 0.25, frequency 1: a crest
     miTag slot = miNULLTAG;
-    ASSERT_TRUE(mi_query(miQ_MTL_DISPLACE, &s, bench.tag("m"), &slot));
+    ASSERT_TRUE(mi_query(miQ_MTL_DISPLACE, &s, bench().tag("m"), &slot));
     ASSERT_NE(slot, miNULLTAG);
     miScalar d = 0;
-    ASSERT_TRUE(bench.call_shader(slot, &d, miSHADER_DISPLACE));
+    ASSERT_TRUE(bench().call_shader(slot, &d, miSHADER_DISPLACE));
     EXPECT_NEAR(d, 0.25, 1e-6);
 }
 
