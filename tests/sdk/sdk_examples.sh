@@ -131,9 +131,9 @@ check_example() {  # example output-folder
       expect_pixel "$o/vignette_output.exr" 10 20 "$f"
       expect_pixel "$o/vignette_output.exr" 60 33 "$f" ;;
     wave_displace)
-      # Displacement is not rendered yet (sdk/examples/wave_displace/README.md): the flat plane.
-      expect "$o/wave_displace.exr" 50x50+7+7 0.7 0.7 0.7 1
-      expect "$o/wave_displace.exr" 6x64+0+0 0 0 0 0 ;;
+      # The displaced waves' shading (scene.mi derives it; tessellation costs < 0.005).
+      expect "$o/wave_displace.exr" 2x40+7+12 0.6894 0.6894 0.6894 1 0.005
+      expect "$o/wave_displace.exr" 2x40+15+12 0.3776 0.3776 0.3776 1 0.005 ;;
     striped_phenomenon)
       expect "$o/striped_phenomenon.exr" 16x64+0+0 0.77 0.53 0.21 1
       expect "$o/striped_phenomenon.exr" 16x64+16+0 0.21 0.29 0.61 1

@@ -9,8 +9,7 @@
  *
  *     result = amplitude * sin(2 pi * frequency * u)        u = state->tex_list[0].x
  *
- * (mirage reads displacement shaders and calls them through its shader bench; displaced
- * rendering is being built: see this folder's README.md.) */
+ * How finely the surface is split first is the object's `approximate displace` statement. */
 #include <math.h>
 #include <shader.h>
 
