@@ -1,5 +1,5 @@
 add_executable(mirage main.cpp render_job.cpp)
-target_link_libraries(mirage PRIVATE mirage::parser mirage::host mirage::render mirage::build_info CLI11::CLI11)
+target_link_libraries(mirage PRIVATE mirage::parser mirage::host mirage::render mirage::colour mirage::build_info CLI11::CLI11)
 # Shader plugins resolve their mi_* calls against this executable: export exactly those.
 mirage_shader_host(mirage)
 mirage_target_warnings(mirage)

@@ -91,6 +91,8 @@ int main(int argc, char** argv) {
     std::vector<std::string> texture_dirs;
     double texture_cache_mb = 256;
     bool texture_fallback = false, make_tx = false, texture_stats = false;
+    std::vector<std::string> texture_colorspaces;
+    mirage::ColourSettings colour;
     std::vector<std::string> files;
     app.add_flag("--parse-only", parse_only, "Read the files and report diagnostics; exit 0 if there are no errors");
     app.add_flag("--dump", dump, "Print the scene database in a stable text form (and each render job's placements)");
@@ -121,6 +123,25 @@ int main(int argc, char** argv) {
     app.add_flag("--texture-stats", texture_stats,
                  "After the render summary (-v 4), print OpenImageIO's texture statistics (files, tiles, cache "
                  "hits, I/O)");
+    app.add_option("--texture-colorspace", texture_colorspaces,
+                   "The colour space of the textures PATTERN matches (a shell glob on the texture's name, its "
+                   "file name or that name's last component), before the texture's colorprofile and the "
+                   "file's metadata; the first match wins (repeatable)")
+        ->type_name("PATTERN=SPACE")
+        ->allow_extra_args(false);
+    app.add_option("--ocio-config", colour.config_file,
+                   "The OpenColorIO config (default: $OCIO, else mirage's own: linear Rec.709/sRGB, sRGB, "
+                   "Rec.709, ACEScg, raw)")
+        ->type_name("FILE");
+    app.add_option("--working-space", colour.working_space,
+                   "The colour space mirage renders in (default: the options' colorprofile, else the config's "
+                   "scene_linear role, linear Rec.709/sRGB in mirage's config; ACEScg selectable)")
+        ->type_name("NAME");
+    app.add_option("--display", colour.display,
+                   "The display 8- and 16-bit colour outputs are encoded for (default: the config's first, sRGB)")
+        ->type_name("NAME");
+    app.add_option("--view", colour.view, "The view of that display (default: the display's first, Standard)")
+        ->type_name("NAME");
     app.add_option("-o,--output", output,
                    "Write the first colour output to FILE (format from its extension). A run of # becomes the "
                    "frame number, zero-padded (out.####.exr); without #, a scene with several render jobs "
@@ -195,6 +216,16 @@ int main(int argc, char** argv) {
                   << ": needs X0 < X1 and Y0 < Y1\nRun 'mirage --help' for usage.\n";
         return 2;
     }
+    std::vector<mirage::TextureSpaceRule> texture_space_rules;
+    for (const std::string& text : texture_colorspaces) {
+        mirage::TextureSpaceRule rule;
+        std::string error;
+        if (!mirage::parse_texture_space_rule(text, rule, error)) {
+            std::cerr << "mirage: " << error << "\nRun 'mirage --help' for usage.\n";
+            return 2;
+        }
+        texture_space_rules.push_back(rule);
+    }
     const bool render = !(parse_only || dump || check_shaders);
     // -v maps to the host log: shader messages below the level are not printed.
     static const mirage::LogLevel kLevels[] = {mirage::LogLevel::fatal, mirage::LogLevel::fatal, mirage::LogLevel::error,
@@ -251,6 +282,10 @@ int main(int argc, char** argv) {
             ts.dirs = texture_dirs;
             ts.cache_mb = texture_cache_mb;
             ts.fallback = texture_fallback;
+            ts.colour_rules = texture_space_rules;
+            const std::unique_ptr<mirage::ColourConfig> colour_config = mirage::load_job_colour(db, flat, colour, diags);
+            if (!colour_config) return;
+            ts.colour = colour_config.get();
             mirage::TextureStore textures(mirage::texture_settings_with_log(ts), diags);
             ro.textures = &textures;  // texture files are found and opened, so missing ones are reported
             mirage::ShaderRuntime runtime(db, flat, libraries, ro, diags);
@@ -277,6 +312,8 @@ int main(int argc, char** argv) {
             rj.textures.fallback = texture_fallback;
             rj.textures.make_tx = make_tx;
             rj.textures.print_stats = texture_stats;
+            rj.textures.colour_rules = texture_space_rules;
+            rj.colour = colour;
             if (!samples.empty()) {
                 rj.samples_min = samples.front();
                 rj.samples_max = samples.back();

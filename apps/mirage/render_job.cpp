@@ -12,6 +12,7 @@
 #include <sys/resource.h>
 #include <thread>
 
+#include "engine/colour/colour_profile.h"
 #include "engine/host/host_log.h"
 #include "engine/host/render_control.h"
 #include "engine/host/shader_runtime.h"
@@ -118,7 +119,7 @@ double cpu_seconds(const rusage& u) {
 // The end-of-render summary (-v 4 and up), one block in mental ray's manner: what was rendered,
 // time, rays by kind, geometry, memory.
 void print_summary(const FrameImage& image, const Renderer& renderer, const EmbreeScene& scene, const Device& device,
-                   const TextureStore& textures, int threads, double cpu_before) {
+                   const TextureStore& textures, const std::string& colour, int threads, double cpu_before) {
     const RenderStats& st = renderer.stats();
     rusage u{};
     getrusage(RUSAGE_SELF, &u);
@@ -151,6 +152,7 @@ void print_summary(const FrameImage& image, const Renderer& renderer, const Embr
                   format_bytes(double(device.peak_bytes.load())).c_str(),
                   format_bytes(double(frame_buffer_bytes(image))).c_str());
     out += line;
+    out += "mirage:   colour    " + colour + "\n";
     if (textures.stats().textures > 0) out += "mirage:   textures  " + textures.summary() + "\n";
     if (textures.settings().print_stats && textures.stats().files > 0) {
         std::istringstream lines(textures.detailed_stats());
@@ -183,6 +185,29 @@ std::string frame_output_path(const std::string& pattern, int64_t frame) {
     return pattern.substr(0, first) + digits + pattern.substr(last + 1);
 }
 
+namespace {
+
+// The options' last setting `key` (null: none).
+const Setting* option_setting(const FlatScene& flat, const char* key) {
+    const Setting* r = nullptr;
+    if (flat.options)
+        for (const Setting& s : flat.options->settings)
+            if (s.key == key && !s.args.empty()) r = &s;
+    return r;
+}
+
+}  // namespace
+
+std::unique_ptr<ColourConfig> load_job_colour(const Database& db, const FlatScene& flat, ColourSettings settings,
+                                              Diagnostics& diags) {
+    if (settings.working_space.empty())
+        if (const Setting* cp = option_setting(flat, "colorprofile"); cp && !cp->args[0].text.empty()) {
+            settings.working_space = profile_colour_space(db, cp->args[0].text);
+            settings.working_origin = "the options' colorprofile \"" + cp->args[0].text + "\"";
+        }
+    return ColourConfig::load(settings, diags);
+}
+
 bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libraries, const RenderJobOptions& options,
                 Diagnostics& diags) {
     if (!flat.camera) {
@@ -195,7 +220,31 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
     ro.search.dirs = options.library_dirs;
     ro.fallback_shaders = options.fallback_shaders;
     ro.threads = threads;
-    TextureStore textures(texture_settings_with_log(options.textures), diags);
+    const std::unique_ptr<ColourConfig> colour = load_job_colour(db, flat, options.colour, diags);
+    if (!colour) return false;
+    // Integer outputs: the display and view, or the options' `gamma` (a power 1 / gamma on the
+    // working-space values, as mental ray applied it) when it is not 1 and neither --display
+    // nor --view is given.
+    const ColourTransform* integer_encoding = nullptr;
+    std::string integer_space = colour->display_space();
+    const Setting* gamma = option_setting(flat, "gamma");
+    const double g = gamma && !gamma->args[0].numbers.empty() ? gamma->args[0].numbers[0] : 1.0;
+    std::string encoding_text = colour->display_space() + " (display " + colour->display() + ", view " + colour->view() + ")";
+    if (g > 0 && g != 1 && options.colour.display.empty() && options.colour.view.empty()) {
+        std::string error;
+        integer_encoding = colour->gamma(g, &error);
+        if (!integer_encoding) {
+            diags.error(gamma->loc, "colour-config", "gamma " + std::to_string(g) + ": " + error);
+            return false;
+        }
+        integer_space = integer_encoding->target();
+        std::ostringstream t;
+        t << "gamma " << g << " (the options' gamma)";
+        encoding_text = t.str();
+    }
+    TextureSettings texture_settings = texture_settings_with_log(options.textures);
+    texture_settings.colour = colour.get();
+    TextureStore textures(texture_settings, diags);
     ro.textures = &textures;
     ShaderRuntime runtime(db, flat, libraries, ro, diags);
     if (!runtime.build()) return false;
@@ -260,7 +309,10 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
         std::cerr << "mirage: progress: 100% rendered, " << double(st.rays()) / std::max(st.seconds, 1e-9) / 1e6
                   << " million rays per second\n";
     if (!options.quiet && options.verbosity >= 4)
-        print_summary(image, renderer, scene, device, textures, threads, cpu_seconds(usage_before));
+        print_summary(image, renderer, scene, device, textures,
+                      "config " + colour->name() + " (" + colour->origin() + "), working space " +
+                          colour->working_space() + ", 8/16-bit outputs " + encoding_text,
+                      threads, cpu_seconds(usage_before));
     for (const std::string& f : runtime.fallbacks()) std::cerr << "mirage: fallback: " << f << "\n";
 
     OutputOptions oo;
@@ -270,6 +322,10 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
     oo.render_seconds = st.seconds;
     oo.samples = renderer.sampling_description();
     oo.filter = renderer.filter_description();
+    oo.colour = colour.get();
+    oo.integer_encoding = integer_encoding;
+    oo.integer_space = integer_space;
+    oo.profile_space = [&](const std::string& p) { return profile_colour_space(db, p); };
     oo.run_output_shader = [&](size_t i) {
         return run_output_shader(runtime, runtime.output_shaders().at(i), image, main_ctx);
     };

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/colour/colour_config.h"
 #include "engine/core/diagnostics.h"
 #include "engine/host/shader_library.h"
 #include "engine/scene/database.h"
@@ -25,8 +26,14 @@ struct RenderJobOptions {
     int region[4] = {0, 0, 0, 0};  // --region x0 y0 x1 y1: raster pixels (origin lower left), half-open
     bool quiet = false;
     int verbosity = 4;          // -v N, mental ray's scale: 5 and up print progress lines
-    TextureSettings textures;   // -T, --texture-cache, --texture-fallback, --make-tx
+    TextureSettings textures;   // -T, --texture-cache, --texture-fallback, --make-tx, --texture-colorspace
+    ColourSettings colour;      // --ocio-config, --working-space, --display, --view
 };
+
+// The job's colour config: `settings`, with the options' `colorprofile` as the working space when
+// --working-space names none. Null after an error (reported).
+std::unique_ptr<ColourConfig> load_job_colour(const Database& db, const FlatScene& flat, ColourSettings settings,
+                                              Diagnostics& diags);
 
 // Texture settings with messages routed to the host log (the colour decision at -v 5).
 TextureSettings texture_settings_with_log(TextureSettings s);

@@ -83,7 +83,7 @@ std::unique_ptr<ColourConfig> ColourConfig::load(const ColourSettings& s, Diagno
                 return nullptr;
             }
             cfg->impl_->config = OCIO::Config::CreateFromFile(path.c_str());
-            cfg->origin_ = path + " (" + from + ")";
+            cfg->origin_ = path + ", " + from;
         } else {
             const std::string own = builtin_config_path();
             std::error_code ec;
@@ -91,12 +91,12 @@ std::unique_ptr<ColourConfig> ColourConfig::load(const ColourSettings& s, Diagno
                 path = own;
                 from = "mirage's own";
                 cfg->impl_->config = OCIO::Config::CreateFromFile(own.c_str());
-                cfg->origin_ = own + " (mirage's own)";
+                cfg->origin_ = own + ", mirage's own";
             } else {
                 from = "mirage's own, compiled in";
                 std::istringstream text(builtin_text());
                 cfg->impl_->config = OCIO::Config::CreateFromStream(text);
-                cfg->origin_ = "mirage's own (compiled in)";
+                cfg->origin_ = "mirage's own, compiled in";
             }
         }
         cfg->impl_->config->validate();
@@ -124,7 +124,7 @@ std::unique_ptr<ColourConfig> ColourConfig::load(const ColourSettings& s, Diagno
         cfg->working_ = cfg->resolve(s.working_space);
         if (cfg->working_.empty()) {
             diags.error({}, "colour-space",
-                        "working space '" + s.working_space + "': the OpenColorIO config '" + cfg->name_ +
+                        "working space '" + s.working_space + "' (" + s.working_origin + "): the OpenColorIO config '" + cfg->name_ +
                             "' has no such colour space (it has: " + cfg->space_list() + ")");
             return nullptr;
         }

@@ -31,6 +31,7 @@ struct ColourSettings {
     std::string config_file;      // --ocio-config FILE; empty: $OCIO, then mirage's own
     bool use_environment = true;  // read $OCIO
     std::string working_space;    // --working-space NAME; empty: the config's scene_linear role
+    std::string working_origin = "--working-space";  // who named it, for messages
     std::string display, view;    // --display, --view; empty: the config's defaults
 };
 

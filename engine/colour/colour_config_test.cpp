@@ -254,7 +254,7 @@ TEST(ColourConfig, Errors) {
     l = load(s);
     EXPECT_FALSE(l->config);
     EXPECT_EQ(only_error(*l),
-              "mirage: error: working space 'ACEScc': the OpenColorIO config 'mirage-builtin' has no such colour "
+              "mirage: error: working space 'ACEScc' (--working-space): the OpenColorIO config 'mirage-builtin' has no such colour "
               "space (it has: Linear Rec.709 (sRGB), sRGB, Rec.709, ACEScg, raw) [colour-space]");
     s = {};
     s.display = "P3";
@@ -278,7 +278,7 @@ TEST(ColourConfig, EnvironmentConfig) {
     auto c = ColourConfig::load({}, diags);
     ASSERT_TRUE(c);
     EXPECT_EQ(c->name(), "from-env");
-    EXPECT_EQ(c->origin(), copy.string() + " ($OCIO)");
+    EXPECT_EQ(c->origin(), copy.string() + ", $OCIO");
     ColourSettings no_env;
     no_env.use_environment = false;
     c = ColourConfig::load(no_env, diags);

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <functional>
 
+#include "engine/colour/colour_profile.h"
 #include "engine/host/thread_context.h"
 #include "engine/scene/triangulate.h"
 
@@ -775,7 +776,9 @@ bool ShaderRuntime::build() {
             te.tag = t.tag;
             te.texture = &t;
             if (t.source == Texture::Source::shader) te.shader = build_list(t.shaders, t.name, nullptr, 0);
-            else if (options_in_.textures) te.image = options_in_.textures->prepare(t, options_in_.search.scene_dir);
+            else if (options_in_.textures)
+                te.image = options_in_.textures->prepare(t, options_in_.search.scene_dir,
+                                                         profile_colour_space(db_, t.colorprofile));
             textures_.push_back(te);
             tags_[t.tag] = {TagKind::texture, static_cast<uint32_t>(textures_.size() - 1)};
         }

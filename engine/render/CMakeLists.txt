@@ -10,7 +10,7 @@ add_library(mirage_render STATIC
   tracer.cpp
 )
 add_library(mirage::render ALIAS mirage_render)
-target_link_libraries(mirage_render PUBLIC mirage::scene mirage::host mirage::dep::embree mirage::dep::oiio mirage::dep::tbb mirage::build_info)
+target_link_libraries(mirage_render PUBLIC mirage::scene mirage::colour mirage::host mirage::dep::embree mirage::dep::oiio mirage::dep::tbb mirage::build_info)
 mirage_target_warnings(mirage_render)
 
 if(MIRAGE_BUILD_TESTS)

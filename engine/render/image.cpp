@@ -94,12 +94,6 @@ int fb_components(FbData d) {
 
 bool fb_is_colour(FbData d) { return d == FbData::rgba || d == FbData::rgb || d == FbData::alpha; }
 
-float linear_to_srgb(float linear) {
-    const float x = std::clamp(linear, 0.0f, 1.0f);  // NaN passes clamp; the test below makes it 0
-    if (!(x > 0.0031308f)) return x > 0 ? 12.92f * x : 0.0f;
-    return 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;
-}
-
 namespace {
 
 // Pixel types a format can store, as bits.
@@ -190,6 +184,7 @@ struct Job {
     std::string type, format, file;
     const std::vector<Setting>* params = nullptr;
     size_t statement = 0;  // position among the camera's output statements (then framebuffers)
+    std::string colorprofile;
 };
 
 std::string extension_keyword(const std::string& path) {
@@ -234,10 +229,11 @@ bool resolve_source(const FrameImage& img, const std::string& type_text, Source&
 }
 
 // The buffer's values in file order (top row first) for `nch` channels, as floats (labels:
-// uint32 in `tags`). Integer files store straight (unassociated) colour: `srgb` divides
-// premultiplied 4-channel colour by alpha (where 0 < alpha < 1) before the encoding.
-void gather(const FrameImage& img, const Source& src, int nch, bool srgb, std::vector<float>& px,
-            std::vector<uint32_t>& tags) {
+// uint32 in `tags`). Integer files store straight (unassociated) colour: `straight` divides
+// premultiplied 4-channel colour by alpha (where 0 < alpha < 1) before `encode` (null: none) is
+// applied to R, G, B.
+void gather(const FrameImage& img, const Source& src, int nch, bool straight, const ColourTransform* encode,
+            std::vector<float>& px, std::vector<uint32_t>& tags) {
     const size_t w = size_t(img.width), h = size_t(img.height);
     if (src.u) {
         tags.assign(w * h, 0u);
@@ -253,15 +249,9 @@ void gather(const FrameImage& img, const Source& src, int nch, bool srgb, std::v
             const float* p = src.f + (ry * w + x) * src.stride;
             float* o = &px[(fy * w + x) * size_t(nch)];
             float a = nch == 4 ? p[3] : 1.0f;
-            const bool divide = srgb && colour && nch == 4 && a > 0 && a < 1;
-            for (int c = 0; c < nch; ++c) {
-                float v = p[c];
-                if (colour && c < 3) {
-                    if (divide) v /= a;
-                    if (srgb) v = linear_to_srgb(v);
-                }
-                o[c] = v;
-            }
+            const bool divide = straight && colour && nch == 4 && a > 0 && a < 1;
+            for (int c = 0; c < nch; ++c) o[c] = divide && colour && c < 3 ? p[c] / a : p[c];
+            if (encode && colour && nch >= 3) encode->apply_rgb(o);
         }
     }
 }
@@ -326,6 +316,15 @@ void apply_metadata(const OutputOptions& o, OIIO::ImageSpec& spec) {
     if (o.render_seconds >= 0) spec.attribute("mirage:render_seconds", float(o.render_seconds));
 }
 
+// oiio:ColorSpace for the formats that keep it (PNG, TIFF, ...); OpenImageIO neither writes it
+// into EXR headers nor reads it from them (every EXR reads as "Linear"), so the same name also
+// goes into a plain `colorspace` string attribute, which EXR keeps.
+void set_colour_space(OIIO::ImageSpec& spec, const std::string& space) {
+    if (space.empty()) return;
+    spec.attribute("oiio:ColorSpace", space);
+    spec.attribute("colorspace", space);
+}
+
 std::string oiio_error(OIIO::ImageOutput* out) {
     std::string e = out ? out->geterror() : OIIO::geterror();
     while (!e.empty() && (e.back() == '\n' || e.back() == ' ')) e.pop_back();
@@ -364,10 +363,54 @@ struct Checked {
     Source src;
     const Format* fmt = nullptr;
     Pixel pixel = Pixel::none;
+    const ColourTransform* encode = nullptr;  // applied to the colour channels (null: none)
+    std::string space;                        // oiio:ColorSpace (empty: none written)
 };
 
+// The colour transform and space name of an output: its colorprofile, else the integer encoding
+// (integer colour files), else the working space. False: an unknown colorprofile (reported).
+bool choose_colour(const Job& job, const OutputOptions& options, Checked& c, Diagnostics& diags) {
+    const ColourConfig& config = options.colour ? *options.colour : ColourConfig::builtin();
+    const bool integer = integer_pixel(c.pixel);
+    if (!fb_is_colour(c.src.type.data)) {
+        c.space = config.resolve("data");
+        return true;
+    }
+    std::string error;
+    if (!job.colorprofile.empty()) {
+        const std::string named = options.profile_space ? options.profile_space(job.colorprofile) : job.colorprofile;
+        c.space = config.resolve(named);
+        c.encode = c.space.empty() ? nullptr : config.from_working(c.space, &error);
+        if (!c.encode) {
+            diags.error(job.loc, "colour-space",
+                        "output '" + job.file + "': colorprofile \"" + job.colorprofile + "\"" +
+                            (named != job.colorprofile ? " (color space \"" + named + "\")" : "") +
+                            (c.space.empty() ? ": the OpenColorIO config '" + config.name() +
+                                                   "' has no such colour space (it has: " + config.space_list() + ")"
+                                             : ": " + error));
+            return false;
+        }
+    } else if (integer) {
+        c.encode = options.integer_encoding;
+        c.space = options.integer_space;
+        if (!c.encode) {
+            c.encode = config.to_display("", "", &error);
+            c.space = config.display_space();
+            if (!c.encode) {
+                diags.error(job.loc, "colour-config", "output '" + job.file + "': " + error);
+                return false;
+            }
+        }
+    } else {
+        c.space = config.working_space();
+    }
+    if (c.encode && c.encode->identity()) c.encode = nullptr;
+    return true;
+}
+
 // False: not to be written; *failed tells an error (else a warning: nothing to write).
-bool check(const Job& job, const FrameImage& image, Checked& c, bool* failed, Diagnostics& diags) {
+bool check(const Job& job, const FrameImage& image, const OutputOptions& options, Checked& c, bool* failed,
+           Diagnostics& diags) {
     *failed = false;
     if (!resolve_source(image, job.type, c.src)) {
         diags.warning(job.loc, "output-type",
@@ -397,6 +440,7 @@ bool check(const Job& job, const FrameImage& image, Checked& c, bool* failed, Di
         diags.error(job.loc, "output-write", "cannot write image '" + job.file + "': the image is empty");
         return false;
     }
+    if (!choose_colour(job, options, c, diags)) return false;
     *failed = false;
     return true;
 }
@@ -437,17 +481,17 @@ int channel_count(const Source& src, const Format& fmt) {
 bool write_one(const Job& job, const Checked& c, const FrameImage& image, const OutputOptions& options,
                Diagnostics& diags) {
     const int nch = channel_count(c.src, *c.fmt);
-    const bool srgb = integer_pixel(c.pixel) && fb_is_colour(c.src.type.data);
+    const bool straight = integer_pixel(c.pixel) && fb_is_colour(c.src.type.data);
     std::vector<float> px;
     std::vector<uint32_t> tags;
-    gather(image, c.src, nch, srgb, px, tags);
+    gather(image, c.src, nch, straight, c.encode, px, tags);
 
     OIIO::ImageSpec spec(image.width, image.height, nch, oiio_type(c.pixel));
     spec.channelnames = channel_names(c.src, nch, "");
     spec.alpha_channel = nch == 4 ? 3 : (c.src.type.data == FbData::alpha ? 0 : -1);
     apply_metadata(options, spec);
-    spec.attribute("oiio:ColorSpace", srgb ? "sRGB" : "Linear");
-    if (srgb && nch == 4) spec.attribute("oiio:UnassociatedAlpha", 1);  // already divided: keep as is
+    set_colour_space(spec, c.space);
+    if (straight && nch == 4) spec.attribute("oiio:UnassociatedAlpha", 1);  // already divided: keep as is
     apply_params(job.params, spec);
 
     if (c.src.u) {
@@ -485,7 +529,7 @@ bool write_layers(const std::vector<std::pair<const Job*, Checked>>& members, co
     for (size_t m = 0; m < members.size(); ++m) {
         const Checked& c = members[m].second;
         const int nch = fb_components(c.src.type.data);
-        gather(image, c.src, nch, false, px[m], tags[m]);
+        gather(image, c.src, nch, false, nullptr, px[m], tags[m]);
         std::string prefix;
         const bool colour = c.src.type.data == FbData::rgba || c.src.type.data == FbData::rgb;
         if (colour && !main_taken) main_taken = true;  // the first colour output is the main layer
@@ -515,7 +559,7 @@ bool write_layers(const std::vector<std::pair<const Job*, Checked>>& members, co
     }
     spec.alpha_channel = alpha_channel;
     apply_metadata(options, spec);
-    spec.attribute("oiio:ColorSpace", "Linear");
+    set_colour_space(spec, (options.colour ? *options.colour : ColourConfig::builtin()).working_space());
     apply_params(last.params, spec);
 
     const size_t n = size_t(image.width) * size_t(image.height);
@@ -558,7 +602,7 @@ std::vector<Job> jobs_for(const Camera& camera, const OutputOptions& options) {
     for (size_t i = 0; i < camera.outputs.size(); ++i) {
         const Output& o = camera.outputs[i];
         if (o.is_shader) continue;
-        Job j{o.loc, o.type, o.format, o.file, &o.params, i};
+        Job j{o.loc, o.type, o.format, o.file, &o.params, i, o.colorprofile};
         if (!options.override_path.empty() && !replaced && is_colour_type(o.type)) {
             j.file = options.override_path;
             // A recognised extension also decides the format; otherwise the statement's stays.
@@ -579,12 +623,13 @@ std::vector<Job> jobs_for(const Camera& camera, const OutputOptions& options) {
         const Setting* dt = attribute(fb, "datatype");
         // A primary buffer is the standard colour; other buffers are the user buffer so named.
         j.type = attribute_on(fb, "primary") ? (dt ? dt->args[0].text : std::string("rgba")) : fb.name;
+        if (const Setting* cp = attribute(fb, "colorprofile")) j.colorprofile = cp->args[0].text;
         j.statement = pos++;
         jobs.push_back(std::move(j));
     }
     if (!options.override_path.empty() && !replaced)
         jobs.push_back(Job{SourceLocation{}, "rgba", extension_keyword(options.override_path), options.override_path,
-                           nullptr, pos});
+                           nullptr, pos, {}});
     return jobs;
 }
 
@@ -609,7 +654,7 @@ bool write_outputs(const Camera& camera, const FrameImage& image, const OutputOp
                 if (!layered(jobs[e]) || !same_file(jobs[e], job)) continue;
                 Checked c;
                 bool failed = false;
-                if (check(jobs[e], image, c, &failed, diags)) members.push_back({&jobs[e], c});
+                if (check(jobs[e], image, options, c, &failed, diags)) members.push_back({&jobs[e], c});
                 else if (failed) ok = false;
             }
             if (members.size() == 1) ok = write_one(*members[0].first, members[0].second, image, options, diags) && ok;
@@ -618,7 +663,7 @@ bool write_outputs(const Camera& camera, const FrameImage& image, const OutputOp
         }
         Checked c;
         bool failed = false;
-        if (check(job, image, c, &failed, diags)) ok = write_one(job, c, image, options, diags) && ok;
+        if (check(job, image, options, c, &failed, diags)) ok = write_one(job, c, image, options, diags) && ok;
         else if (failed) ok = false;
     };
     size_t next = 0, shader_ordinal = 0;

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/colour/colour_config.h"
 #include "engine/core/diagnostics.h"
 #include "engine/scene/elements.h"
 #include "shader.h"
@@ -27,7 +28,7 @@ struct FbType {
 bool parse_fb_type(std::string_view text, FbType& out);
 // Values per pixel: rgba 4; rgb, n, m 3; the others 1.
 int fb_components(FbData d);
-bool fb_is_colour(FbData d);  // rgba, rgb, alpha: sRGB-encoded in integer files
+bool fb_is_colour(FbData d);  // rgba, rgb, alpha: display-encoded in integer files
 
 // A user frame buffer of the frame: what shaders stored with mi_fb_put, folded into pixels.
 struct UserBuffer {
@@ -68,6 +69,15 @@ struct OutputOptions {
     // (`ordinal` counts shader entries from 0); false stops nothing but fails the result. Unset:
     // output shaders are skipped.
     std::function<bool(size_t ordinal)> run_output_shader;
+    // Colour: the job's config (null: ColourConfig::builtin()), whose working space the frame is
+    // in. `integer_encoding` is what 8- and 16-bit colour outputs get (null: the config's display
+    // and view), named `integer_space` in their metadata.
+    const ColourConfig* colour = nullptr;
+    const ColourTransform* integer_encoding = nullptr;
+    std::string integer_space;
+    // The colour space an output's `colorprofile` stands for (profile_colour_space()); unset: the
+    // profile's name itself.
+    std::function<std::string(const std::string& profile)> profile_space;
 };
 
 // Runs the camera's output statements in order: file outputs (`output "rgb" "png" "x.png"`;
@@ -78,15 +88,17 @@ struct OutputOptions {
 // shading). Outputs naming the same EXR file become one multi-layer file, written at the last
 // statement naming it: the first colour output keeps R G B (A), the others get layer-prefixed
 // channels (Z, N.X N.Y N.Z, M.X M.Y M.Z, tag, coverage, <name>.R ... for user buffers).
-// 8- and 16-bit integer files get straight colour (divided by alpha) with the sRGB encoding and
-// linear alpha; half and float files stay linear and premultiplied. Errors are located at the
-// output statement: [output-format] for a format mirage cannot write (or that cannot hold the
-// data; mental ray's "ct", "pic", "qntpal", ... are rejected so), [output-write] naming the file.
+// 8- and 16-bit integer files get straight colour (divided by alpha) through the display and
+// view transform (OutputOptions::integer_encoding: by default the config's, sRGB) and linear
+// alpha; half and float files stay in the working space, premultiplied. An output's
+// `colorprofile` (or a framebuffer's) replaces either with the transform to that colour space
+// (layered EXR files stay in the working space). oiio:ColorSpace names the space of the colour
+// channels (data outputs: the config's data space). Errors are located at the output statement:
+// [output-format] for a format mirage cannot write (or that cannot hold the data; mental ray's
+// "ct", "pic", "qntpal", ... are rejected so), [output-write] naming the file, [colour-space]
+// for a colorprofile the config does not have.
 // Types with no data (a misspelt type, an undefined fb<n>) are skipped with a warning
 // [output-type]. Returns false if any output could not be written.
 bool write_outputs(const Camera& camera, const FrameImage& image, const OutputOptions& options, Diagnostics& diags);
-
-// The sRGB encoding (IEC 61966-2-1) of a linear value, clamped to [0, 1].
-float linear_to_srgb(float linear);
 
 }  // namespace mirage

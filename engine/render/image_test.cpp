@@ -5,6 +5,7 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -55,6 +56,7 @@ protected:
         opt.scene_path = "scene.mi";
         return write_outputs(cam, img, opt, diags);
     }
+    bool write(const Camera& cam, const OutputOptions& opt) { return write_outputs(cam, img, opt, diags); }
     std::vector<std::string> ids() const {
         std::vector<std::string> r;
         for (const Diagnostic& d : diags.all()) r.push_back(d.id);
@@ -112,24 +114,41 @@ std::string slurp(const std::string& p) {
     return s.str();
 }
 
+// The sRGB encoding (IEC 61966-2-1) by hand, clamped to [0, 1] as integer files are.
+float linear_to_srgb(float linear) {
+    const float x = std::clamp(linear, 0.0f, 1.0f);
+    if (!(x > 0.0031308f)) return x > 0 ? 12.92f * x : 0.0f;
+    return 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;
+}
+
 uint8_t srgb8(float linear) { return uint8_t(std::lround(linear_to_srgb(linear) * 255)); }
 
 }  // namespace
 
-TEST(Srgb, KnownValues) {
-    EXPECT_FLOAT_EQ(linear_to_srgb(0), 0);
-    EXPECT_FLOAT_EQ(linear_to_srgb(1), 1);
+TEST(Srgb, HandFormula) {
     EXPECT_NEAR(linear_to_srgb(0.5f), 0.735357f, 1e-5f);
     EXPECT_NEAR(linear_to_srgb(0.18f), 0.461356f, 1e-5f);
-    EXPECT_NEAR(linear_to_srgb(0.001f), 0.01292f, 1e-6f);     // linear segment
-    EXPECT_NEAR(linear_to_srgb(0.0031308f), 0.04045f, 1e-5f);  // the knee, both sides agree
-    EXPECT_NEAR(linear_to_srgb(0.0031309f), 0.04045f, 1e-5f);
-    EXPECT_FLOAT_EQ(linear_to_srgb(-0.5f), 0);
-    EXPECT_FLOAT_EQ(linear_to_srgb(7), 1);
-    EXPECT_FLOAT_EQ(linear_to_srgb(std::nanf("")), 0);
     EXPECT_EQ(srgb8(0.5f), 188);
     EXPECT_EQ(srgb8(0.2159f), 128);  // sRGB 128/255 = 0.50196
     EXPECT_EQ(srgb8(1.0f / 255), 13);
+}
+
+// The default display transform (OpenColorIO, mirage's config) gives the bytes of the sRGB
+// formula for a ramp of linear values, including out-of-range ones and NaN (0).
+TEST_F(ImageWrite, PngBytesAreTheSrgbEncoding) {
+    const float values[] = {0, 0.001f, 0.0031308f, 0.01f, 0.05f, 0.18f, 0.2159f, 0.5f, 0.9f, 1, 7, -0.5f};
+    img.resize(12, 1);
+    for (int x = 0; x < 12; ++x) img.color[img.index(x, 0)] = {values[x], values[x], x == 0 ? std::nanf("") : values[x], 1};
+    Camera cam;
+    cam.outputs.push_back(output("rgb", "png", path("ramp.png")));
+    ASSERT_TRUE(write(cam));
+    const Read r = read(path("ramp.png"));
+    ASSERT_EQ(r.u8.size(), 36u);
+    for (int x = 0; x < 12; ++x) {
+        EXPECT_EQ(r.u8[size_t(x) * 3], srgb8(values[x])) << values[x];
+        EXPECT_EQ(r.u8[size_t(x) * 3 + 2], x == 0 ? 0 : srgb8(values[x])) << values[x];
+    }
+    EXPECT_EQ(r.spec.get_string_attribute("oiio:ColorSpace"), "sRGB");
 }
 
 TEST_F(ImageWrite, PngRgbIsSrgbAndTopRowFirst) {
@@ -173,6 +192,85 @@ TEST_F(ImageWrite, PngRgbaIsStraightAlpha) {
     for (int x = 2; x < 4; ++x) EXPECT_EQ(r.u8[size_t(x) * 4 + 3], uint8_t(std::lround(0.25 * (x + 1) * 255)));
 }
 
+// An output's colorprofile replaces the display transform (integer files) or the working space
+// (float files); the metadata names the space.
+TEST_F(ImageWrite, OutputColorprofile) {
+    Camera cam;
+    cam.outputs.push_back(output("rgb", "png", path("video.png")));
+    cam.outputs.back().colorprofile = "Rec709";  // an alias
+    cam.outputs.push_back(output("rgb_fp", "exr", path("ap1.exr")));
+    cam.outputs.back().colorprofile = "cg";
+    OutputOptions opt;
+    opt.profile_space = [](const std::string& p) { return p == "cg" ? std::string("ACEScg") : p; };
+    ASSERT_TRUE(write(cam, opt)) << (diags.all().empty() ? "" : diags.all()[0].message);
+    const Read v = read(path("video.png"));
+    EXPECT_EQ(v.spec.get_string_attribute("oiio:ColorSpace"), "Rec.709");
+    // BT.709 OETF of 0.5: 1.099 * 0.5^0.45 - 0.099 = 0.705515 -> 180 of 255.
+    EXPECT_EQ(v.u8[2], 180);
+    const Read a = read(path("ap1.exr"));
+    EXPECT_EQ(a.spec.get_string_attribute("colorspace"), "ACEScg");  // EXR: see set_colour_space
+    // File pixel (1, 2) is raster (1, 0): (0.25, 0, 0.5) through the Rec.709 -> ACEScg matrix.
+    const float* p = &a.f[(2 * 4 + 1) * 3];
+    EXPECT_NEAR(p[0], 0.6130974 * 0.25 + 0.0473795 * 0.5, 1e-6);
+    EXPECT_NEAR(p[1], 0.0701937 * 0.25 + 0.0134524 * 0.5, 1e-6);
+    EXPECT_NEAR(p[2], 0.0206156 * 0.25 + 0.8698146 * 0.5, 1e-6);
+
+    Camera bad;
+    bad.outputs.push_back(output("rgb", "png", path("bad.png")));
+    bad.outputs.back().colorprofile = "AdobeRGB";
+    EXPECT_FALSE(write(bad));
+    EXPECT_EQ(ids(), std::vector<std::string>{"colour-space"});
+    EXPECT_NE(diags.all()[0].message.find("colorprofile \"AdobeRGB\": the OpenColorIO config 'mirage-builtin' has "
+                                          "no such colour space"),
+              std::string::npos)
+        << diags.all()[0].message;
+    EXPECT_EQ(diags.all()[0].location.line, 7u);
+}
+
+// In an ACEScg working space the frame's values are ACEScg: float files keep them, 8-bit files go
+// through ACEScg -> sRGB display, so the colour that is (0.5, 0.25, 0.125) in linear Rec.709 gives
+// the same bytes as it does in the default working space.
+TEST_F(ImageWrite, WorkingSpaceACEScg) {
+    ColourSettings cs;
+    cs.use_environment = false;
+    cs.working_space = "ACEScg";
+    auto config = ColourConfig::load(cs, diags);
+    ASSERT_TRUE(config);
+    float c[3] = {0.5f, 0.25f, 0.125f};
+    std::string error;
+    ColourConfig::builtin().from_working("ACEScg", &error)->apply_rgb(c);
+    for (miColor& px : img.color) px = {c[0], c[1], c[2], 1};
+    Camera cam;
+    cam.outputs.push_back(output("rgb", "png", path("a.png")));
+    cam.outputs.push_back(output("rgb_fp", "exr", path("a.exr")));
+    OutputOptions opt;
+    opt.colour = config.get();
+    ASSERT_TRUE(write(cam, opt));
+    const Read png = read(path("a.png"));
+    EXPECT_EQ(png.spec.get_string_attribute("oiio:ColorSpace"), "sRGB");
+    EXPECT_EQ(png.u8[0], srgb8(0.5f));
+    EXPECT_EQ(png.u8[1], srgb8(0.25f));
+    EXPECT_EQ(png.u8[2], srgb8(0.125f));
+    const Read exr = read(path("a.exr"));
+    EXPECT_EQ(exr.spec.get_string_attribute("colorspace"), "ACEScg");
+    EXPECT_FLOAT_EQ(exr.f[0], c[0]);
+    EXPECT_FLOAT_EQ(exr.f[2], c[2]);
+}
+
+// The integer encoding can be replaced (the options' gamma: a power 1 / gamma).
+TEST_F(ImageWrite, IntegerEncodingGamma) {
+    Camera cam;
+    cam.outputs.push_back(output("rgb", "png", path("g.png")));
+    OutputOptions opt;
+    std::string error;
+    opt.integer_encoding = ColourConfig::builtin().gamma(2.2, &error);
+    opt.integer_space = opt.integer_encoding->target();
+    ASSERT_TRUE(write(cam, opt));
+    const Read r = read(path("g.png"));
+    EXPECT_EQ(r.spec.get_string_attribute("oiio:ColorSpace"), "Gamma2.2");
+    EXPECT_EQ(r.u8[2], std::lround(std::pow(0.5, 1 / 2.2) * 255));  // 186, where sRGB gives 188
+}
+
 TEST_F(ImageWrite, Png16Bit) {
     Camera cam;
     cam.outputs.push_back(output("rgb_16", "png", path("a.png")));
@@ -199,7 +297,7 @@ TEST_F(ImageWrite, ExrFloatRoundTripsExactly) {
             EXPECT_EQ(r.f[o + 2], c.b);
             EXPECT_EQ(r.f[o + 3], c.a);
         }
-    EXPECT_EQ(r.spec.get_string_attribute("oiio:ColorSpace"), "Linear");
+    EXPECT_EQ(r.spec.get_string_attribute("colorspace"), "Linear Rec.709 (sRGB)");
     EXPECT_EQ(r.spec.get_string_attribute("mirage:scene"), "scene.mi");
     EXPECT_EQ(r.spec.get_string_attribute("Software"), std::string("mirage ") + version_string());
 }

@@ -27,6 +27,9 @@ ImageLayout inspect_image(const std::string& path) {
     out.bits = int(spec.format.size() * 8);
     out.is_integer = !spec.format.is_floating_point();
     out.tiled = spec.tile_width > 0;
+    // mirage's EXR outputs carry `colorspace` (OpenImageIO reads every EXR as oiio:ColorSpace
+    // "Linear"); other files oiio:ColorSpace.
+    out.colour_space = spec.get_string_attribute("colorspace", spec.get_string_attribute("oiio:ColorSpace"));
     OIIO::ImageSpec level;
     out.mipmapped = in->seek_subimage(0, 1, level);
     in->close();

@@ -11,6 +11,7 @@ struct ImageLayout {
     int bits = 8;
     bool is_integer = true;
     bool tiled = false, mipmapped = false;
+    std::string colour_space;  // `colorspace`, else oiio:ColorSpace (empty: the file names none)
     std::string error;  // when not readable
 };
 

@@ -38,7 +38,9 @@ void set_fallback(float rgba[4]) { std::memcpy(rgba, kTextureFallbackColour, 4 *
 
 }  // namespace
 
-TextureStore::TextureStore(TextureSettings settings, Diagnostics& diags) : settings_(std::move(settings)), diags_(diags) {
+TextureStore::TextureStore(TextureSettings settings, Diagnostics& diags)
+    : settings_(std::move(settings)), diags_(diags),
+      colour_(settings_.colour ? settings_.colour : &ColourConfig::builtin()) {
     OIIO::TextureSystem* ts = OIIO::TextureSystem::create(/*shared=*/false);
     ts->attribute("max_memory_MB", float(std::max(1.0, settings_.cache_mb)));
     // Untiled files are read in 64 x 64 tiles, and files without MIP levels get them made in
@@ -75,7 +77,24 @@ const ImageTexture* TextureStore::fallback(const Texture& t, ImageTexture& img) 
     return &img;
 }
 
-const ImageTexture* TextureStore::prepare(const Texture& t, const std::string& scene_dir) {
+bool TextureStore::decide_colour(const Texture& t, const std::string& profile_space, const std::string& file, int bits,
+                                 bool is_integer, const std::string& metadata, ImageTexture& img) {
+    TextureColourFacts facts;
+    facts.name = t.name;
+    facts.file = file;
+    facts.kind = img.kind_of_data;
+    facts.bits = bits;
+    facts.is_integer = is_integer;
+    facts.profile = t.colorprofile;
+    facts.profile_space = profile_space.empty() ? t.colorprofile : profile_space;
+    facts.metadata = metadata;
+    std::string error;
+    if (decide_texture_colour(*colour_, settings_.colour_rules, facts, img.colour, error)) return true;
+    diags_.error(t.loc, "colour-space", "texture \"" + t.name + "\": " + error);
+    return false;
+}
+
+const ImageTexture* TextureStore::prepare(const Texture& t, const std::string& scene_dir, const std::string& profile_space) {
     for (const auto& [element, image] : prepared_)
         if (element == &t) return image;
     auto owned = std::make_unique<ImageTexture>();
@@ -98,11 +117,15 @@ const ImageTexture* TextureStore::prepare(const Texture& t, const std::string& s
             img.width = img.pixels.width;
             img.height = img.pixels.height;
             img.channels = img.pixels.channels;
-            img.colour = texture_colour_rule(img.kind_of_data, img.pixels.bits, true);
+            if (!decide_colour(t, profile_space, "", img.pixels.bits, true, "", img)) {
+                textures_.push_back(std::move(owned));
+                prepared_.emplace_back(&t, nullptr);
+                return nullptr;
+            }
             message(TextureMessage::progress, "texture \"" + t.name + "\": inline " + std::to_string(img.width) + "x" +
                                                 std::to_string(img.height) + ", " + std::to_string(img.channels) +
                                                 " channel(s), " + std::to_string(img.pixels.bits) + "-bit; colour: " +
-                                                texture_colour_rule_name(img.colour));
+                                                describe_texture_colour(img.colour, *colour_));
         }
     } else {
         const std::vector<std::string> folders = texture_search_folders(scene_dir, settings_.dirs, settings_.use_environment);
@@ -159,9 +182,12 @@ const ImageTexture* TextureStore::prepare(const Texture& t, const std::string& s
                 img.channels = std::min(layout.channels, 4);
                 img.tiled = layout.tiled;
                 img.mipmapped = layout.mipmapped;
-                img.colour = texture_colour_rule(img.kind_of_data, layout.bits, layout.is_integer);
+                const bool colour_ok =
+                    decide_colour(t, profile_space, t.file, layout.bits, layout.is_integer, layout.colour_space, img);
                 img.handle = ts->get_texture_handle(OIIO::ustring(path));
-                if (!img.handle) {
+                if (!colour_ok) {
+                    result = nullptr;
+                } else if (!img.handle) {
                     report(as_error, t.loc, "texture-read",
                            "texture \"" + t.name + "\": cannot read " + path + ": " + ts->geterror());
                     result = as_error ? nullptr : fallback(t, img);
@@ -176,7 +202,7 @@ const ImageTexture* TextureStore::prepare(const Texture& t, const std::string& s
                                                         ", " + std::to_string(layout.channels) + " channel(s), " +
                                                         std::to_string(layout.bits) + "-bit " +
                                                         (layout.is_integer ? "integer" : "float") + "; colour: " +
-                                                        texture_colour_rule_name(img.colour));
+                                                        describe_texture_colour(img.colour, *colour_));
                 }
             }
         }
@@ -247,7 +273,7 @@ bool TextureStore::lookup(const ImageTexture& t, void* thread, float u, float v,
         }
     }
     expand_channels(raw, t.channels, rgba);
-    apply_texture_colour(t.colour, rgba, 4);
+    apply_texture_colour(t.colour, rgba);
     return true;
 }
 
@@ -269,7 +295,7 @@ bool TextureStore::lookup_elliptical(const ImageTexture& t, void* thread, float 
         return false;
     }
     expand_channels(raw, t.channels, rgba);
-    apply_texture_colour(t.colour, rgba, 4);
+    apply_texture_colour(t.colour, rgba);
     return true;
 }
 

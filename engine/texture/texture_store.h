@@ -3,7 +3,7 @@
 //
 // prepare() runs at scene setup, once per texture element: it finds the file (texture_search.h),
 // prefers a `.tx` beside it, converts with --make-tx (texture_maketx.h), opens it, resolves its
-// TextureSystem handle and decides its colour rule (texture_colour.h). A lookup then uses the
+// TextureSystem handle and decides its colour space (texture_colour.h). A lookup then uses the
 // handle and the calling thread's Perthread data (thread_data()): no file-name lookups, no
 // allocation or locking beyond what OpenImageIO's TextureSystem does itself.
 //
@@ -14,7 +14,8 @@
 // Diagnostic ids (docs/diagnostics.md): missing-texture (no file in any folder searched; the
 // message lists them), texture-read (a file OpenImageIO cannot read, or inline pixels whose
 // sizes do not agree). With `fallback` both are warnings and the texture becomes the flagged
-// stand-in colour kTextureFallbackColour.
+// stand-in colour kTextureFallbackColour. colour-space (a per-texture colour space the config
+// does not have) is always an error.
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -46,6 +47,8 @@ struct TextureSettings {
     bool fallback = false;          // --texture-fallback
     bool make_tx = false;           // --make-tx: convert untiled or un-MIP-mapped files first
     bool print_stats = false;       // --texture-stats: OpenImageIO's report after the summary
+    const ColourConfig* colour = nullptr;       // the job's config; null: ColourConfig::builtin()
+    std::vector<TextureSpaceRule> colour_rules;  // --texture-colorspace PATTERN=SPACE, in order
     TextureLog log;                 // empty: messages go to stderr
 };
 
@@ -73,7 +76,7 @@ struct ImageTexture {
     bool filter = false;        // `filter`: pyramid (MIP) filtering
     float filter_scale = 1;     // `filter SCALE`: multiplies the footprint
     bool tiled = false, mipmapped = false;
-    TextureColourRule colour = TextureColourRule::linear;
+    TextureColour colour;       // its colour space and the transform to the working space
     void* handle = nullptr;     // OIIO::TextureSystem::TextureHandle
     PixelImage pixels;          // inline textures
 };
@@ -96,16 +99,17 @@ public:
 
     // Prepares a file or inline-pixel texture (procedural ones are the runtime's). Null after an
     // error (reported, located at the texture statement); with `fallback`, the stand-in.
-    // `scene_dir` is the scene file's folder (searched first). The same element twice gives
-    // the same texture.
-    const ImageTexture* prepare(const Texture& t, const std::string& scene_dir);
+    // `scene_dir` is the scene file's folder (searched first); `profile_space` the colour space
+    // the texture's `colorprofile` stands for (profile_colour_space()). The same element twice
+    // gives the same texture.
+    const ImageTexture* prepare(const Texture& t, const std::string& scene_dir, const std::string& profile_space = {});
 
     // The calling thread's OpenImageIO per-thread data, made on first use by this thread's
     // owner (the host keeps it in its ThreadContext); freed with the store.
     void* create_thread_data();
 
     // Looks `t` up at mental ray (u, v) with `footprint`; writes 4 channels to `rgba` (grey
-    // images replicate into R, G, B; missing alpha is 1) with the colour rule applied. False:
+    // images replicate into R, G, B; missing alpha is 1) converted to the working space. False:
     // OpenImageIO failed (rgba is the fallback colour). `thread` from create_thread_data().
     // `scale` > 0 replaces the texture's `filter` scale for MIP-mapped lookups.
     bool lookup(const ImageTexture& t, void* thread, float u, float v, const TextureFootprint& footprint,
@@ -122,14 +126,18 @@ public:
     // OpenImageIO's own statistics report (several lines), for --texture-stats.
     std::string detailed_stats() const;
     const TextureSettings& settings() const { return settings_; }
+    const ColourConfig& colour() const { return *colour_; }
 
 private:
     void message(TextureMessage level, const std::string& text) const;
     void report(bool error, const SourceLocation& loc, const std::string& id, const std::string& msg);
     const ImageTexture* fallback(const Texture& t, ImageTexture& img);
+    bool decide_colour(const Texture& t, const std::string& profile_space, const std::string& file, int bits,
+                       bool is_integer, const std::string& metadata, ImageTexture& img);
 
     TextureSettings settings_;
     Diagnostics& diags_;
+    const ColourConfig* colour_;
     void* system_ = nullptr;  // OIIO::TextureSystem*
     std::vector<std::unique_ptr<ImageTexture>> textures_;
     std::vector<std::pair<const Texture*, const ImageTexture*>> prepared_;

@@ -1,6 +1,6 @@
 // The texture system against hand-derived texel values: inline pixels (8- and 16-bit, origin and
 // channel order), image files written here with OpenImageIO (closest, bilinear, MIP-mapped,
-// wrapping, origin), the colour rule, the search path, missing files, --make-tx.
+// wrapping, origin), the colour decision, the search path, missing files, --make-tx.
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <gtest/gtest.h>
@@ -130,16 +130,107 @@ TEST(TexturePixels, SizesThatDisagreeAreErrors) {
     EXPECT_FALSE(decode_inline_pixels({1, 1}, {1, 2, 3, 4, 5}, img, error));  // 5 components
 }
 
-TEST(TextureColour, OneRule) {
-    EXPECT_EQ(texture_colour_rule(0, 8, true), TextureColourRule::srgb);
-    EXPECT_EQ(texture_colour_rule(0, 16, true), TextureColourRule::linear);
-    EXPECT_EQ(texture_colour_rule(0, 16, false), TextureColourRule::linear);  // half
-    EXPECT_EQ(texture_colour_rule(0, 32, false), TextureColourRule::linear);
-    EXPECT_EQ(texture_colour_rule(1, 8, true), TextureColourRule::linear);  // scalar: data
-    EXPECT_EQ(texture_colour_rule(2, 8, true), TextureColourRule::linear);  // vector: data
-    EXPECT_NEAR(srgb_to_linear(128.0f / 255), 0.2158605, 1e-6);
-    EXPECT_NEAR(srgb_to_linear(0.04f), 0.04 / 12.92, 1e-7);
-    EXPECT_FLOAT_EQ(srgb_to_linear(1), 1);
+TextureColour decided(const TextureColourFacts& f, const std::vector<TextureSpaceRule>& rules = {}) {
+    TextureColour c;
+    std::string error;
+    EXPECT_TRUE(decide_texture_colour(ColourConfig::builtin(), rules, f, c, error)) << error;
+    return c;
+}
+
+TextureColourFacts facts(int bits, bool integer, std::string metadata = {}, int kind = 0) {
+    TextureColourFacts f;
+    f.name = "tex";
+    f.file = "maps/wood_albedo.png";
+    f.kind = kind;
+    f.bits = bits;
+    f.is_integer = integer;
+    f.metadata = std::move(metadata);
+    return f;
+}
+
+// The rule, when nothing else speaks: 8-bit integer is sRGB, anything else linear; data never.
+TEST(TextureColour, TheRule) {
+    TextureColour c = decided(facts(8, true));
+    EXPECT_EQ(c.space, "sRGB");
+    ASSERT_TRUE(c.transform);
+    float v[4] = {128.0f / 255, 1, 0, 0.5f};
+    apply_texture_colour(c, v);
+    EXPECT_NEAR(v[0], 0.2158605, 1e-6);  // ((128/255 + 0.055) / 1.055)^2.4
+    EXPECT_NEAR(v[1], 1, 1e-6);
+    EXPECT_EQ(v[3], 0.5f);  // alpha stays linear
+    for (auto [bits, integer] : {std::pair{16, true}, {16, false}, {32, false}}) {
+        c = decided(facts(bits, integer));
+        EXPECT_EQ(c.space, "Linear Rec.709 (sRGB)") << bits;
+        EXPECT_FALSE(c.transform) << bits;  // already the working space
+    }
+    for (int kind : {1, 2}) {
+        c = decided(facts(8, true, "sRGB", kind));  // scalar, vector: data, whatever the file says
+        EXPECT_TRUE(c.space.empty());
+        EXPECT_FALSE(c.transform);
+    }
+}
+
+// The file's metadata beats the rule; a name the config does not know is passed over.
+TEST(TextureColour, MetadataThenRule) {
+    TextureColour c = decided(facts(8, true, "Linear"));
+    EXPECT_EQ(c.space, "Linear Rec.709 (sRGB)");
+    EXPECT_FALSE(c.transform);
+    EXPECT_EQ(c.reason, "file metadata oiio:ColorSpace \"Linear\"");
+    c = decided(facts(32, false, "sRGB"));  // an sRGB-encoded float file
+    EXPECT_EQ(c.space, "sRGB");
+    EXPECT_TRUE(c.transform);
+    c = decided(facts(8, true, "Gamma2.2"));
+    EXPECT_EQ(c.space, "sRGB");
+    EXPECT_EQ(c.reason, "8-bit integer: sRGB-encoded; the file's oiio:ColorSpace \"Gamma2.2\" is not in the config");
+    c = decided(facts(8, true, "raw"));
+    EXPECT_EQ(c.space, "raw");
+    EXPECT_FALSE(c.transform);  // a data space: as stored
+}
+
+// A per-texture choice beats the metadata: the first matching --texture-colorspace rule, then the
+// element's colorprofile.
+TEST(TextureColour, PerTextureChoiceFirst) {
+    TextureColourFacts f = facts(8, true, "sRGB");
+    f.profile = "cp";
+    f.profile_space = "ACEScg";
+    TextureColour c = decided(f);
+    EXPECT_EQ(c.space, "ACEScg");
+    EXPECT_EQ(c.reason, "colorprofile \"cp\"");
+    ASSERT_TRUE(c.transform);
+    float v[4] = {1, 0, 0, 1};
+    apply_texture_colour(c, v);
+    EXPECT_NEAR(v[0], 1.7050509, 1e-5);  // AP1 red in Rec.709: outside the Rec.709 gamut
+    std::vector<TextureSpaceRule> rules(3);
+    ASSERT_TRUE(rules[0].pattern.empty());
+    std::string error;
+    ASSERT_TRUE(parse_texture_space_rule("*_normal.png=raw", rules[0], error));
+    ASSERT_TRUE(parse_texture_space_rule("wood_*.png=Linear", rules[1], error));  // the file's last component
+    ASSERT_TRUE(parse_texture_space_rule("*=Rec.709", rules[2], error));
+    c = decided(f, rules);
+    EXPECT_EQ(c.space, "Linear Rec.709 (sRGB)");
+    EXPECT_EQ(c.reason, "--texture-colorspace wood_*.png=Linear");
+    f.name = "grain";
+    f.file = "grain.tif";
+    EXPECT_EQ(decided(f, rules).space, "Rec.709");
+    EXPECT_FALSE(parse_texture_space_rule("sRGB", rules[0], error));
+    EXPECT_NE(error.find("expected PATTERN=SPACE"), std::string::npos);
+    EXPECT_FALSE(parse_texture_space_rule("=sRGB", rules[0], error));
+}
+
+TEST(TextureColour, UnknownNamesAreErrors) {
+    TextureColourFacts f = facts(8, true);
+    f.profile = "cp";
+    f.profile_space = "Adobe RGB";
+    TextureColour c;
+    std::string error;
+    EXPECT_FALSE(decide_texture_colour(ColourConfig::builtin(), {}, f, c, error));
+    EXPECT_EQ(error, "colorprofile \"cp\" (color space \"Adobe RGB\"): the OpenColorIO config 'mirage-builtin' has "
+                     "no such colour space (it has: Linear Rec.709 (sRGB), sRGB, Rec.709, ACEScg, raw)");
+    std::vector<TextureSpaceRule> rules{{"*", "P3"}};
+    EXPECT_FALSE(decide_texture_colour(ColourConfig::builtin(), rules, facts(8, true), c, error));
+    EXPECT_NE(error.find("--texture-colorspace '*=P3': the OpenColorIO config 'mirage-builtin' has no colour space 'P3'"),
+              std::string::npos)
+        << error;
 }
 
 TEST(TextureStore, InlineColourIsLinearisedScalarIsNot) {
@@ -159,7 +250,9 @@ TEST(TextureStore, InlineColourIsLinearisedScalarIsNot) {
     EXPECT_NEAR(rgba[0], 128.0 / 255, 1e-6);
     EXPECT_NEAR(rgba[2], 128.0 / 255, 1e-6);  // grey replicated
     EXPECT_FLOAT_EQ(rgba[3], 1);
-    EXPECT_TRUE(f.said("linearised"));  // the decision is logged (progress level)
+    // The decision is logged (progress level).
+    EXPECT_TRUE(f.said("colour: sRGB (8-bit integer: sRGB-encoded), converted to Linear Rec.709 (sRGB) after the lookup"));
+    EXPECT_TRUE(f.said("colour: data, used as stored (a scalar texture: data)"));
 }
 
 TEST(TextureStore, FileTexelsOriginWrapAndFilters) {
@@ -172,7 +265,8 @@ TEST(TextureStore, FileTexelsOriginWrapAndFilters) {
     ASSERT_TRUE(img) << (f.diags.all().empty() ? "" : f.diags.all()[0].message);
     EXPECT_EQ(img->width, 4);
     EXPECT_EQ(img->height, 2);
-    EXPECT_EQ(img->colour, TextureColourRule::linear);
+    EXPECT_EQ(img->colour.space, "Linear Rec.709 (sRGB)");
+    EXPECT_FALSE(img->colour.transform);
     void* th = store.create_thread_data();
     float rgba[4];
     // Texel (i, j) counted from the lower left is the file's pixel (i, 1 - j).
@@ -244,12 +338,87 @@ TEST(TextureStore, EightBitFileIsLinearised) {
     Texture t = file_texture("grey.png");
     const ImageTexture* img = store.prepare(t, dir.string());
     ASSERT_TRUE(img);
-    EXPECT_EQ(img->colour, TextureColourRule::srgb);
+    EXPECT_EQ(img->colour.space, "sRGB");
     // An untiled file without MIP levels (larger than one tile) gets the one-line note.
     EXPECT_TRUE(f.said("grey.png is untiled and without MIP levels; --make-tx would make a tiled, MIP-mapped"));
     float rgba[4];
     ASSERT_TRUE(store.lookup(*img, store.create_thread_data(), 0.3f, 0.3f, {}, TextureFilterMode::closest, rgba));
     EXPECT_NEAR(rgba[0], 0.2158605, 1e-5);
+    EXPECT_FLOAT_EQ(rgba[3], 1);
+}
+
+// A file's oiio:ColorSpace decides how it is decoded; a per-texture choice beats it; a space the
+// config does not have is an error located at the texture.
+TEST(TextureStore, FileMetadataOverrideAndBadName) {
+    Fixture f;
+    const fs::path dir = temp_dir("metadata");
+    {
+        OIIO::ImageSpec spec(8, 8, 3, OIIO::TypeDesc::UINT8);
+        spec.attribute("oiio:ColorSpace", "Linear");
+        OIIO::ImageBuf buf(spec);
+        const float grey[3] = {128 / 255.0f, 128 / 255.0f, 128 / 255.0f};
+        OIIO::ImageBufAlgo::fill(buf, grey);
+        ASSERT_TRUE(buf.write((dir / "lin8.png").string()));
+    }
+    ASSERT_EQ(inspect_image((dir / "lin8.png").string()).colour_space, "Linear");
+    float rgba[4];
+    {
+        TextureStore store(f.settings, f.diags);
+        Texture t = file_texture("lin8.png");
+        const ImageTexture* img = store.prepare(t, dir.string());
+        ASSERT_TRUE(img);
+        EXPECT_EQ(img->colour.space, "Linear Rec.709 (sRGB)");
+        ASSERT_TRUE(store.lookup(*img, store.create_thread_data(), 0.3f, 0.3f, {}, TextureFilterMode::closest, rgba));
+        EXPECT_NEAR(rgba[0], 128.0 / 255, 1e-5);  // as stored: the metadata says linear
+        EXPECT_TRUE(f.said("colour: Linear Rec.709 (sRGB) (file metadata oiio:ColorSpace \"Linear\"), used as stored"));
+    }
+    {
+        Fixture g;
+        g.settings.colour_rules = {{"lin8.*", "sRGB"}};
+        TextureStore store(g.settings, g.diags);
+        Texture t = file_texture("lin8.png");
+        const ImageTexture* img = store.prepare(t, dir.string());
+        ASSERT_TRUE(img);
+        EXPECT_EQ(img->colour.space, "sRGB");
+        ASSERT_TRUE(store.lookup(*img, store.create_thread_data(), 0.3f, 0.3f, {}, TextureFilterMode::closest, rgba));
+        EXPECT_NEAR(rgba[0], 0.2158605, 1e-5);
+    }
+    {
+        Fixture g;
+        TextureStore store(g.settings, g.diags);
+        Texture t = file_texture("lin8.png");
+        const uint32_t file = g.files.add("scene.mi", {}, SourceBuffer::from_string("color texture \"img\" colorprofile \"p3\" \"lin8.png\"\n"));
+        t.loc = SourceLocation{file, 1, 15};
+        t.colorprofile = "p3";
+        EXPECT_EQ(store.prepare(t, dir.string()), nullptr);
+        ASSERT_EQ(g.diags.all().size(), 1u);
+        EXPECT_EQ(g.diags.format_head(g.diags.all()[0]),
+                  "scene.mi:1:15: error: texture \"img\": colorprofile \"p3\": the OpenColorIO config "
+                  "'mirage-builtin' has no such colour space (it has: Linear Rec.709 (sRGB), sRGB, Rec.709, ACEScg, "
+                  "raw) [colour-space]");
+    }
+}
+
+// In an ACEScg working space an 8-bit sRGB texel is linearised, then taken to AP1 primaries.
+TEST(TextureStore, WorkingSpaceACEScg) {
+    SourceFiles files;
+    Diagnostics diags(files);
+    ColourSettings cs;
+    cs.use_environment = false;
+    cs.working_space = "ACEScg";
+    auto config = ColourConfig::load(cs, diags);
+    ASSERT_TRUE(config);
+    Fixture f;
+    f.settings.colour = config.get();
+    TextureStore store(f.settings, f.diags);
+    Texture c = inline_texture(Texture::Type::color, {1, 1}, {255, 0, 0, 255});
+    const ImageTexture* img = store.prepare(c, "");
+    ASSERT_TRUE(img);
+    float rgba[4];
+    ASSERT_TRUE(store.lookup(*img, nullptr, 0.5f, 0.5f, {}, TextureFilterMode::closest, rgba));
+    EXPECT_NEAR(rgba[0], 0.6130974, 1e-6);
+    EXPECT_NEAR(rgba[1], 0.0701937, 1e-6);
+    EXPECT_NEAR(rgba[2], 0.0206156, 1e-6);
     EXPECT_FLOAT_EQ(rgba[3], 1);
 }
 

@@ -26,6 +26,7 @@ add_executable(render_picture_tests
   render_analytic_test.cpp
   render_area_light_test.cpp
   render_camera_test.cpp
+  render_colour_test.cpp
   render_command_test.cpp
   render_framebuffer_test.cpp
   render_interrupt_test.cpp

@@ -67,7 +67,7 @@ mv "$stage" "$prefix"
 [[ ! -e $stage ]] || fail "the staging prefix is still there"
 
 step "check the layout"
-for f in bin/mirage lib/mirage/shaders/base.so share/mirage/include/base.mi \
+for f in bin/mirage lib/mirage/shaders/base.so share/mirage/include/base.mi share/mirage/ocio/config.ocio \
          include/mirage/shader.h include/mirage/mirage_abi.h include/mirage/mi_shader_if.h \
          lib/cmake/mirage/mirageConfig.cmake lib/cmake/mirage/mirageConfigVersion.cmake \
          lib/cmake/mirage/mirageTargets.cmake lib/cmake/mirage/mirageShaderLibrary.cmake \
@@ -162,6 +162,12 @@ check_exports "$work/cmake-build/lib/mirage/shaders/constant_material.so"
 "$prefix/bin/mirage" "$work/scene/scene.mi" -o "$work/cmake.exr" -v 2 \
   || fail "rendering with the installed example library (no flags) failed"
 check_colour "$work/cmake.exr"
+
+step "the moved program reads its own OpenColorIO config"
+colour_line=$(OCIO= "$prefix/bin/mirage" "$work/scene/scene.mi" -o "$work/colour.exr" -v 4 2>&1 | grep "colour    config") \
+  || fail "no colour line in the render summary"
+[[ $colour_line == *"$prefix/share/mirage/ocio/config.ocio, mirage's own)"* ]] \
+  || fail "the moved mirage does not read its own config: $colour_line"
 
 cd /
 if [[ -n $keep ]]; then
