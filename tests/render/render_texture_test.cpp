@@ -237,7 +237,7 @@ TEST(TextureFiles, MakeTxAndSummary) {
     EXPECT_NE(made.output.find(" of 64 MB, "), std::string::npos) << made.output;  // --texture-cache
     EXPECT_NE(made.output.find("mirage:   texture stats: "), std::string::npos) << made.output;
     EXPECT_NE(made.output.find("grey.tx"), std::string::npos) << made.output;  // the file read
-    const std::string decision = "colour: 8-bit sRGB-encoded, linearised after the lookup";
+    const std::string decision = "colour: sRGB (file metadata oiio:ColorSpace \"sRGB\"), converted to Linear Rec.709 (sRGB) after the lookup";
     const size_t first = made.output.find(decision);
     EXPECT_NE(first, std::string::npos) << made.output;
     EXPECT_EQ(made.output.find(decision, first + 1), std::string::npos) << "logged once";
