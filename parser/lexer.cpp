@@ -50,7 +50,15 @@ void Lexer::skip_space_and_comments() {
         }
         if (p_ < end_ && *p_ == '#') {  // comments, including Maya's `#:` hints
             const void* nl = std::memchr(p_, '\n', static_cast<size_t>(end_ - p_));
-            p_ = nl ? static_cast<const char*>(nl) : end_;
+            const char* e = nl ? static_cast<const char*>(nl) : end_;
+            if (hints_ && e - p_ >= 2 && p_[1] == ':' && hints_->size() < kMaxHints) {
+                const char* b = p_ + 2;
+                const char* t = e;
+                while (b < t && (*b == ' ' || *b == '\t')) ++b;
+                while (t > b && (t[-1] == ' ' || t[-1] == '\t' || t[-1] == '\r')) --t;
+                hints_->push_back({here(), std::string(b, t)});
+            }
+            p_ = e;
             continue;
         }
         return;

@@ -38,6 +38,13 @@ struct Token {
     bool is_number() const { return kind == Tok::integer || kind == Tok::floating; }
 };
 
+// A Maya `#:` comment: its position and text after "#:" (trimmed). The lexer skips comments;
+// these are also recorded when a sink is set, for declarations' UI hints (parse_declare.cpp).
+struct LexedHint {
+    SourceLocation loc;
+    std::string text;
+};
+
 class Lexer {
 public:
     Lexer(const SourceBuffer& buffer, uint32_t file_id, Diagnostics& diags, uint64_t max_token_bytes);
@@ -49,6 +56,9 @@ public:
     // Returns false at end of file.
     bool skip_to_directive_line();
     const char* position() const { return p_; }
+    // `#:` comments go to `sink` (at most kMaxHints pending; the parser takes them).
+    void set_hint_sink(std::vector<LexedHint>* sink) { hints_ = sink; }
+    static constexpr size_t kMaxHints = 4096;
 
 
 private:
@@ -67,6 +77,7 @@ private:
     uint32_t file_;
     Diagnostics& diags_;
     uint64_t max_token_bytes_;
+    std::vector<LexedHint>* hints_ = nullptr;
 };
 
 // The value of a string token with escapes resolved (\" \\ \n \t; other escapes keep the char).

@@ -589,7 +589,7 @@ bool Parser::command() {
         return true;
     }
     if (w == "gui") {
-        gui_block();
+        gui_block(nullptr);
         return true;
     }
     return false;

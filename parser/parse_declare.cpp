@@ -1,5 +1,6 @@
 // Declarations: `declare shader`, `declare phenomenon`, `declare data`, and the mi1 form
-// `declare "name" (params)`. Maya `#:` hints are comments; `gui` blocks are skipped.
+// `declare "name" (params)`. Maya `#:` hints and `gui` control attributes are kept as UI hints
+// of the parameters (ParamDecl::hints), as text; nothing in them is an error.
 #include "parser/parser.h"
 
 namespace mirage {
@@ -81,7 +82,7 @@ bool Parser::declare_requirement(Declaration& d) {
     if (t.kind != Tok::symbol) return false;
     std::string_view w = t.text();
     if (w == "gui") {
-        gui_block();
+        gui_block(&d);
         return true;
     }
     if (w == "version") {
@@ -120,7 +121,7 @@ bool Parser::declare_requirement(Declaration& d) {
     return false;
 }
 
-void Parser::skip_balanced(Tok open, Tok close) {
+void Parser::skip_balanced(Tok open, Tok close, std::vector<std::pair<Tok, std::string>>* kept) {
     Token first = peek();
     expect(open, open == Tok::lbrace ? "'{'" : "'('");
     uint32_t depth = 1;
@@ -130,6 +131,9 @@ void Parser::skip_balanced(Tok open, Tok close) {
             throw ParseError{};
         }
         Token t = take();
+        // Copied now: the buffer behind the cursor may be released.
+        if (kept && kept->size() < Lexer::kMaxHints)
+            kept->emplace_back(t.kind, t.kind == Tok::string ? unescape(t) : std::string(t.text()));
         if (t.kind == open) {
             if (++depth > options_.limits.max_nesting + 1) check_nesting(t);
         }
@@ -137,12 +141,73 @@ void Parser::skip_balanced(Tok open, Tok close) {
     }
 }
 
-void Parser::gui_block() {
-    // gui ["name"] ["(" attrs ")"] "{" { control ... } "}": user-interface hints, not kept.
+namespace {
+
+ParamDecl* find_param(std::vector<ParamDecl>& params, const std::string& name) {
+    for (ParamDecl& p : params)
+        if (p.name == name) return &p;
+    for (ParamDecl& p : params)
+        if (ParamDecl* m = find_param(p.members, name)) return m;
+    return nullptr;
+}
+
+std::string hint_word(const std::pair<Tok, std::string>& t) {
+    if (t.first != Tok::string) return t.second;
+    std::string o = "\"";
+    for (char c : t.second) {
+        if (c == '"' || c == '\\') o += '\\';
+        o += c;
+    }
+    return o + "\"";
+}
+
+}  // namespace
+
+void Parser::gui_block(Declaration* d) {
+    // gui ["name"] ["(" attrs ")"] "{" { control "name" ["type"] ["(" attrs ")"] ["{" ... "}"] } "}":
+    // user-interface hints. The block is only bracket-matched; its tokens are read afterwards,
+    // so no content of it is an error.
     take();
     if (at(Tok::string)) take();
     if (at(Tok::lparen)) skip_balanced(Tok::lparen, Tok::rparen);
-    skip_balanced(Tok::lbrace, Tok::rbrace);
+    std::vector<std::pair<Tok, std::string>> toks;
+    skip_balanced(Tok::lbrace, Tok::rbrace, d ? &toks : nullptr);
+    if (!d) return;
+    for (size_t i = 0; i + 1 < toks.size(); ++i) {
+        if (toks[i].first != Tok::symbol || toks[i].second != "control" || toks[i + 1].first != Tok::string) continue;
+        ParamDecl* p = find_param(d->params, toks[i + 1].second);
+        size_t j = i + 2;
+        if (j < toks.size() && toks[j].first == Tok::string) ++j;  // the control's type
+        if (!p || j >= toks.size() || toks[j].first != Tok::lparen) continue;
+        // "(" attr {"," attr} ")": each attribute is its words joined by spaces.
+        int depth = 0;
+        std::string attr;
+        for (++j; j < toks.size(); ++j) {
+            const Tok k = toks[j].first;
+            if (depth == 0 && (k == Tok::comma || k == Tok::rparen)) {
+                if (!attr.empty()) p->hints.push_back(attr);
+                attr.clear();
+                if (k == Tok::rparen) break;
+                continue;
+            }
+            if (k == Tok::lparen || k == Tok::lbrace || k == Tok::lbracket) ++depth;
+            if (k == Tok::rparen || k == Tok::rbrace || k == Tok::rbracket) --depth;
+            // The key bare ("uiName"), the values as written.
+            attr += attr.empty() ? (toks[j].first == Tok::string ? toks[j].second : hint_word(toks[j])) : " " + hint_word(toks[j]);
+        }
+        i = j < toks.size() ? j : toks.size();
+    }
+}
+
+void Parser::attach_hints(Declaration& d, const SourceLocation& close) {
+    for (const LexedHint& h : ts_.hints()) {
+        if (h.loc.file != d.loc.file || h.loc.offset < d.loc.offset || h.loc.offset > close.offset) continue;
+        ParamDecl* owner = nullptr;  // the last parameter that starts before the hint
+        for (ParamDecl& p : d.params)
+            if (p.loc.file == h.loc.file && p.loc.offset <= h.loc.offset) owner = &p;
+        if (owner) owner->hints.push_back(h.text);
+    }
+    ts_.hints().clear();
 }
 
 void Parser::phenomenon_body(Declaration& d) {
@@ -214,6 +279,7 @@ void Parser::declare_old_style(Declaration& d) {
 
 void Parser::declare() {
     current_block_ = "declare";
+    ts_.hints().clear();  // `#:` comments before the declaration belong to nothing
     auto d = std::make_unique<Declaration>();
     d->loc = peek().loc;
     d->result.type = ParamType::color;
@@ -244,10 +310,16 @@ void Parser::declare() {
     if (!at(Tok::string)) fail_here("the declared name in quotes");
     d->name = unescape(take());
     expect(Tok::lparen, "'(' to open the parameter list");
-    while (!accept(Tok::rparen)) {
+    SourceLocation close;
+    for (;;) {
+        if (at(Tok::rparen)) {
+            close = take().loc;
+            break;
+        }
         d->params.push_back(param_decl());
         if (!accept(Tok::comma) && !at(Tok::rparen)) fail_here("',' or ')' after a parameter declaration");
     }
+    attach_hints(*d, close);
     if (old_style) {
         declare_old_style(*d);
         db_.declare(std::move(d));

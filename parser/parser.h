@@ -113,8 +113,12 @@ private:
     ParamType simple_type();
     bool declare_requirement(Declaration& d);
     void phenomenon_body(Declaration& d);
-    void gui_block();
-    void skip_balanced(Tok open, Tok close);
+    // A `gui` block; its controls' attributes become UI hints of d's parameters (d may be null).
+    void gui_block(Declaration* d);
+    // Skips a bracketed block; with `kept`, each token's text (strings unescaped) is appended.
+    void skip_balanced(Tok open, Tok close, std::vector<std::pair<Tok, std::string>>* kept = nullptr);
+    // Gives the `#:` comments inside d's parameter list (before `close`) to its parameters.
+    void attach_hints(Declaration& d, const SourceLocation& close);
 
     // parse_camera.cpp
     void options(bool incremental);

@@ -32,6 +32,7 @@ bool TokenStream::push_file(const std::string& path, SourceLocation from) {
     f.buffer = buf;
     f.file = files_.add(path, from, buf);
     f.lexer = std::make_unique<Lexer>(*buf, f.file, diags_, options_.limits.max_token_bytes);
+    f.lexer->set_hint_sink(&hints_);
     f.dir = parent_dir(path);
     stack_.push_back(std::move(f));
     return true;
@@ -50,6 +51,7 @@ void TokenStream::open_string(const std::string& name, std::string text) {
     f.buffer = buf;
     f.file = files_.add(name, SourceLocation{}, buf);
     f.lexer = std::make_unique<Lexer>(*buf, f.file, diags_, options_.limits.max_token_bytes);
+    f.lexer->set_hint_sink(&hints_);
     f.dir = parent_dir(name);
     stack_.push_back(std::move(f));
     current_ = lex();

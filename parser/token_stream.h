@@ -58,6 +58,8 @@ public:
     std::function<void(const std::string&, SourceLocation)> on_link;
 
     uint32_t depth() const { return static_cast<uint32_t>(stack_.size()); }
+    // Maya `#:` comments lexed since the parser last cleared them (declarations' UI hints).
+    std::vector<LexedHint>& hints() { return hints_; }
 
 private:
     struct Conditional {
@@ -96,6 +98,7 @@ private:
     Token next_;
     bool has_next_ = false;
     uint64_t tokens_since_release_ = 0;
+    std::vector<LexedHint> hints_;
 };
 
 // Splits the quoted arguments of a directive line: `"a" "b"` -> {a, b}; `<f>` -> {f} with angle=true.

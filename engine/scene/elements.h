@@ -63,6 +63,10 @@ struct ParamDecl {
     std::vector<ParamDecl> members;  // structure: the members; array: exactly one element type
     bool has_default = false;
     Value default_value;
+    // User-interface hints, as written: Maya `#:` comments after it in the parameter list
+    // ("shortname \"oc\""), and the attributes of its `gui` control ("uiName \"Colour\"",
+    // "range 0 1"). mirage does not use them; mirage-shaderinfo lists them.
+    std::vector<std::string> hints;
 };
 
 // A named shader, material, light or instance defined inside a phenomenon body.
