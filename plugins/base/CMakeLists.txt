@@ -56,6 +56,15 @@ if(MIRAGE_BUILD_TESTS)
   # One test file per family: each shader called through the host on a constructed state
   # (engine/host/shader_bench.h) and compared with the numbers its definition gives.
   file(GLOB MIRAGE_BASE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cpp)
+  # These use the C shader test kit (mirage_testkit.h), which holds its own host: they are a
+  # separate program that links libmirage_testkit.so and no host of its own.
+  set(MIRAGE_BASE_KIT_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/color_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/tests/texproc_test.cpp)
+  list(REMOVE_ITEM MIRAGE_BASE_TESTS ${MIRAGE_BASE_KIT_TESTS})
+  add_executable(base_shader_kit_tests ${MIRAGE_BASE_KIT_TESTS})
+  target_link_libraries(base_shader_kit_tests PRIVATE mirage::testkit GTest::gtest_main)
+  mirage_target_warnings(base_shader_kit_tests)
+  add_dependencies(base_shader_kit_tests mirage_base_shaders)
+  gtest_discover_tests(base_shader_kit_tests TEST_PREFIX "base." DISCOVERY_TIMEOUT 60)
   if(MIRAGE_BASE_TESTS)
     add_executable(base_shader_tests ${MIRAGE_BASE_TESTS})
     target_link_libraries(base_shader_tests PRIVATE mirage::shader_bench mirage::dep::oiio GTest::gtest_main)
