@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
     std::vector<int> samples;
     std::vector<int64_t> frame;
     std::string output;
-    std::vector<int> resolution, region;
+    std::vector<int> resolution, region, debug_pixel;
     int verbosity = 4;
     bool allow_undeclared = false;
     bool unset_flags_on = false;
@@ -155,6 +155,13 @@ int main(int argc, char** argv) {
         ->type_name("X0 Y0 X1 Y1")
         ->expected(4)
         ->check(CLI::Range(0, 65536));
+    app.add_option("--debug-pixel", debug_pixel,
+                   "Render only pixel X Y (raster: origin at the lower left), all its samples, on one thread, "
+                   "and print every shader call of its ray tree to stdout (shader, instance, ray type, depth, "
+                   "result); no image is written")
+        ->type_name("X Y")
+        ->expected(2)
+        ->check(CLI::Range(0, 65536));
     app.add_option("-I,--include-dir", include_dirs, "Add a folder to the $include search path (repeatable)")
         ->type_name("DIR")
         ->allow_extra_args(false);
@@ -193,6 +200,11 @@ int main(int argc, char** argv) {
     if (region.size() == 4 && (region[0] >= region[2] || region[1] >= region[3])) {
         std::cerr << "mirage: --region " << region[0] << " " << region[1] << " " << region[2] << " " << region[3]
                   << ": needs X0 < X1 and Y0 < Y1\nRun 'mirage --help' for usage.\n";
+        return 2;
+    }
+    if (debug_pixel.size() == 2 && (parse_only || dump || check_shaders || !output.empty() || region.size() == 4)) {
+        std::cerr << "mirage: --debug-pixel renders one pixel and writes no image: it cannot be combined with "
+                     "--parse-only, --dump, --check-shaders, -o or --region\nRun 'mirage --help' for usage.\n";
         return 2;
     }
     const bool render = !(parse_only || dump || check_shaders);
@@ -304,6 +316,18 @@ int main(int argc, char** argv) {
                     usage_error = true;
                     return;
                 }
+            }
+            if (debug_pixel.size() == 2) {
+                const int64_t w = resolution.size() == 2 ? resolution[0] : (flat.camera ? flat.camera->xres : 0);
+                const int64_t h = resolution.size() == 2 ? resolution[1] : (flat.camera ? flat.camera->yres : 0);
+                if (flat.camera && (debug_pixel[0] >= w || debug_pixel[1] >= h)) {
+                    std::cerr << "mirage: --debug-pixel " << debug_pixel[0] << " " << debug_pixel[1]
+                              << " lies outside the " << w << "x" << h << " image\nRun 'mirage --help' for usage.\n";
+                    usage_error = true;
+                    return;
+                }
+                rj.debug_pixel[0] = debug_pixel[0];
+                rj.debug_pixel[1] = debug_pixel[1];
             }
             if (g_interrupted) return;
             mirage::clear_render_abort();  // a shader's mi_abort in an earlier job ends that job only

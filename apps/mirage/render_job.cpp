@@ -15,6 +15,7 @@
 #include "engine/host/host_log.h"
 #include "engine/host/render_control.h"
 #include "engine/host/shader_runtime.h"
+#include "engine/host/shader_trace.h"
 #include "engine/host/thread_context.h"
 #include "engine/render/camera_model.h"
 #include "engine/render/embree_scene.h"
@@ -229,6 +230,17 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
     settings.samples_max = options.samples_max;
     std::copy(options.region, options.region + 4, settings.region);
     settings.framebuffers = &fb_layout;
+    ShaderTrace trace;
+    const bool debug = options.debug_pixel[0] >= 0;
+    if (debug) {
+        const int dx = options.debug_pixel[0], dy = options.debug_pixel[1];
+        const int region[4] = {dx, dy, dx + 1, dy + 1};
+        std::copy(region, region + 4, settings.region);
+        settings.threads = 1;
+        settings.debug_trace = &trace;
+        settings.debug_pixel[0] = dx;
+        settings.debug_pixel[1] = dy;
+    }
     Renderer renderer(runtime, scene, camera, settings);
     runtime.set_trace_hooks(renderer.hooks());
 
@@ -263,6 +275,26 @@ bool render_job(const Database& db, const FlatScene& flat, ShaderLibraries& libr
         print_summary(image, renderer, scene, device, textures, threads, cpu_seconds(usage_before));
     for (const std::string& f : runtime.fallbacks()) std::cerr << "mirage: fallback: " << f << "\n";
 
+    if (debug) {
+        // The trace instead of outputs: nothing is written (docs/shader-sdk.md, "Tools").
+        const int dx = options.debug_pixel[0], dy = options.debug_pixel[1];
+        size_t samples = 0;
+        for (const ShaderTraceEntry& e : trace.entries)
+            if (e.kind == ShaderTraceEntry::Kind::sample && e.sample >= 0) ++samples;
+        std::cout << "pixel " << dx << " " << dy << ": " << samples << " sample(s), " << renderer.sampling_description()
+                  << ", filter " << renderer.filter_description() << "\n"
+                  << format_shader_trace(trace, runtime);
+        if (image.width > dx && image.height > dy) {
+            const miColor& c = image.color[image.index(dx, dy)];
+            char buf[128];
+            std::snprintf(buf, sizeof buf, "pixel %d %d = %.6g %.6g %.6g %.6g\n", dx, dy, c.r + 0.0f, c.g + 0.0f,
+                          c.b + 0.0f, c.a + 0.0f);
+            std::cout << buf;
+        }
+        std::cout.flush();
+        runtime.exit_shaders(main_ctx);
+        return rendered && !crashed;
+    }
     OutputOptions oo;
     oo.override_path = options.output;
     oo.scene_path = options.scene_path;

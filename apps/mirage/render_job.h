@@ -26,6 +26,9 @@ struct RenderJobOptions {
     bool quiet = false;
     int verbosity = 4;          // -v N, mental ray's scale: 5 and up print progress lines
     TextureSettings textures;   // -T, --texture-cache, --texture-fallback, --make-tx
+    // --debug-pixel X Y (raster, origin lower left; -1: off): render only that pixel, on one
+    // thread, print its shader calls to stdout and write no outputs.
+    int debug_pixel[2] = {-1, -1};
 };
 
 // Texture settings with messages routed to the host log (the colour decision at -v 5).

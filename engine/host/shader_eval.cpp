@@ -5,6 +5,7 @@
 
 #include "engine/host/fault_guard.h"
 #include "engine/host/shader_runtime.h"
+#include "engine/host/shader_trace.h"
 #include "engine/host/state_data.h"
 #include "engine/host/thread_context.h"
 
@@ -83,6 +84,9 @@ miBoolean ShaderRuntime::call(const miFunction* f, void* result, miState* state,
         fault.instance = f->instance_name.c_str();
         fault.raster_x = state->raster_x;
         fault.raster_y = state->raster_y;
+        // --debug-pixel: null except on the traced pixel's samples (one test per call).
+        ShaderTrace* const trace = ctx ? ctx->trace : nullptr;
+        const size_t traced = trace ? trace->enter(f, state, type) : 0;
         if (arg) {
             // The library exports the symbol with the 4-argument signature (mi_call_shader_x);
             // the resolver stored it under the common 3-argument type. Go through void(*)().
@@ -92,6 +96,7 @@ miBoolean ShaderRuntime::call(const miFunction* f, void* result, miState* state,
         else {
             ok = f->shader(static_cast<miColor*>(result), state, f->params());
         }
+        if (trace) trace->leave(traced, result, ok);
     }
     return ok;
 }

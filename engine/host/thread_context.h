@@ -20,6 +20,7 @@ namespace mirage {
 class ShaderRuntime;
 struct FaultContext;
 class FramebufferStore;
+struct ShaderTrace;
 
 // A bump allocator with stack discipline: mark() / release(mark). Chunks are kept after
 // release, so a warmed-up thread allocates nothing on the shading path.
@@ -87,6 +88,9 @@ struct ThreadContext {
     std::vector<ShaderStateEntry> shader_state;  // mi_shaderstate_*: cleared by the renderer per eye ray / tile
     void* renderer_data = nullptr;  // the renderer's per-thread data (engine/render)
     FramebufferStore* framebuffers = nullptr;  // mi_fb_*, mi_output_image_* (framebuffer_store.h); null: none
+    // --debug-pixel: every shader call is appended here (shader_trace.h); null, the normal case,
+    // costs one test per call. The renderer sets it for the traced pixel's samples only.
+    ShaderTrace* trace = nullptr;
     FaultContext* fault = nullptr;  // this thread's fault context, set by ThreadScope (saves a TLS lookup per call)
     // The texture system's per-thread data (OpenImageIO Perthread) and the store it belongs to;
     // made on this thread's first image lookup (engine/host/api/api_textures.cpp).

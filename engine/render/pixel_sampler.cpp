@@ -6,6 +6,7 @@
 
 #include "engine/core/sobol.h"
 #include "engine/host/render_control.h"
+#include "engine/host/shader_trace.h"
 #include "engine/host/state_data.h"
 
 namespace mirage {
@@ -184,6 +185,7 @@ void PixelSampler::take_samples(Worker& w, int x, int y, int first, int count) {
         }
         s.raster_x = float(x) + e.dx;
         s.raster_y = float(y) + e.dy;
+        if (w.ctx.trace) w.ctx.trace->begin_sample(k, s.raster_x, s.raster_y);
         if (!pre) camera_.primary_ray(s.raster_x, s.raster_y, s.org, s.dir);
         miColor c{0, 0, 0, 0};
         // The state holding the first hit: the sample's own, or the eye ray a lens shader shot.
@@ -197,6 +199,7 @@ void PixelSampler::take_samples(Worker& w, int x, int y, int first, int count) {
             tracer_.trace_primary(&c, &s);
         }
         e.color = c;
+        if (w.ctx.trace) w.ctx.trace->end_sample(c);
         if (first_hit && first_hit->pri) {
             e.hit = true;
             const miScalar* m = camera_.world_to_camera;
@@ -221,6 +224,8 @@ void PixelSampler::take_samples(Worker& w, int x, int y, int first, int count) {
 int PixelSampler::sample_pixel(Worker& w, int x, int y) {
     const SamplingSettings& st = settings_;
     w.samples.clear();
+    // --debug-pixel: this pixel's samples record their shader calls (one test per pixel).
+    w.ctx.trace = w.debug_trace && x == w.debug_x && y == w.debug_y ? w.debug_trace : nullptr;
     if (w.framebuffers) w.framebuffers->begin_pixel(w.ctx, x, y);
     if (!st.unified) {
         int level = first_level();

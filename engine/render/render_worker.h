@@ -85,6 +85,9 @@ struct Worker {
     // per pixel, traced ahead in packets (pixel_sampler.cpp).
     std::vector<PrimaryRay> primaries;
     int primary_x0 = 0, primary_y = -1, primary_pixels = 0, primary_per_pixel = 0;
+    // --debug-pixel (RenderSettings::debug_trace): the pixel whose samples are traced.
+    ShaderTrace* debug_trace = nullptr;
+    int debug_x = -1, debug_y = -1;
 
     HitStorage* hit_storage() {
         if (next_storage == storage.size()) storage.push_back(std::make_unique<HitStorage>());

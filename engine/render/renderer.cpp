@@ -98,6 +98,9 @@ bool Renderer::render(FrameImage& image) {
         workers.back()->ctx.thread = t;
         workers.back()->ctx.runtime = &r.runtime;
         workers.back()->ctx.renderer_data = workers.back().get();
+        workers.back()->debug_trace = r.settings.debug_trace;
+        workers.back()->debug_x = r.settings.debug_pixel[0];
+        workers.back()->debug_y = r.settings.debug_pixel[1];
         if (r.settings.record_rays) {
             // Grown geometrically from a large start: recording must not dominate the render.
             recorded[size_t(t)].reserve(size_t(1) << 20);

@@ -30,6 +30,10 @@ struct RenderSettings {
     std::vector<RayRecord>* record_rays = nullptr;
     // The job's frame buffers; with user buffers, mi_fb_put values are gathered per pixel.
     const FramebufferLayout* framebuffers = nullptr;
+    // --debug-pixel: the samples of pixel debug_pixel (raster, origin lower left) record their
+    // shader calls in debug_trace. Render only that pixel (region) so that it is sampled once.
+    ShaderTrace* debug_trace = nullptr;
+    int debug_pixel[2] = {-1, -1};
 };
 
 class Renderer {
