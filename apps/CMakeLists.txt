@@ -1,1 +1,2 @@
 add_subdirectory(mirage)
+add_subdirectory(mirage-shaderinfo)
