@@ -11,10 +11,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
 #include "engine/build_info.h"
@@ -102,18 +102,25 @@ int main(int argc, char** argv) {
     }
     // The scene goes to a temporary file; relative names in it (textures) are looked up in the
     // current folder through -T.
-    char tmpl[] = "/tmp/mirage-shadertest-XXXXXX.mi";
-    const int fd = mkstemps(tmpl, 3);
+    std::error_code ec;
+    const fs::path tmp_dir = fs::temp_directory_path(ec);  // $TMPDIR, else /tmp
+    std::string path = ((ec ? fs::path("/tmp") : tmp_dir) / "mirage-shadertest-XXXXXX.mi").string();
+    std::vector<char> tmpl(path.begin(), path.end());
+    tmpl.push_back('\0');
+    const int fd = mkstemps(tmpl.data(), 3);
     if (fd < 0) {
-        std::cerr << "mirage-shadertest: cannot create a temporary scene file in /tmp\n";
+        std::cerr << "mirage-shadertest: cannot create a temporary scene file like " << path << "\n";
         return 1;
     }
-    {
-        std::ofstream out(tmpl);
-        out << scene;
-    }
+    path = tmpl.data();
+    const bool written = write(fd, scene.data(), scene.size()) == ssize_t(scene.size());
     close(fd);
-    std::vector<std::string> args = {(fs::path(exe_dir) / "mirage").string(), tmpl, "-o",
+    if (!written) {
+        std::cerr << "mirage-shadertest: cannot write " << path << "\n";
+        std::remove(path.c_str());
+        return 1;
+    }
+    std::vector<std::string> args = {(fs::path(exe_dir) / "mirage").string(), path, "-o",
                                      output.empty() ? o.shader + ".png" : output,
                                      "-T", fs::current_path().string(), "-v", std::to_string(verbosity)};
     if (resolution.size() == 2) args.insert(args.end(), {"--resolution", std::to_string(resolution[0]), std::to_string(resolution[1])});
@@ -123,6 +130,6 @@ int main(int argc, char** argv) {
     }
     if (threads > 0) args.insert(args.end(), {"--threads", std::to_string(threads)});
     const int rc = run(args);
-    std::remove(tmpl);
+    std::remove(path.c_str());
     return rc == 0 ? 0 : rc == 2 ? 2 : 1;
 }

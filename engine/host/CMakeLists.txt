@@ -4,7 +4,7 @@
 add_library(mirage_host STATIC
   param_layout.cpp shader_library.cpp
   thread_context.cpp host_log.cpp
-  shader_runtime.cpp shader_eval.cpp shader_lifecycle.cpp shader_trace.cpp)
+  shader_runtime.cpp shader_eval.cpp shader_lifecycle.cpp shader_trace.cpp shader_trace_format.cpp)
 add_library(mirage::host ALIAS mirage_host)
 target_link_libraries(mirage_host PUBLIC mirage::scene mirage::texture mirage::shaderapi ${CMAKE_DL_LIBS} Threads::Threads)
 mirage_target_warnings(mirage_host)

@@ -6,6 +6,8 @@
 #                             DLLEXPORT entry points stay exported), libm. Nothing else to link:
 #                             the mi_* functions resolve against mirage when it loads the library.
 #   mirage::mirage            the installed program (IMPORTED executable), e.g. for add_test().
+#   mirage::testkit           libmirage_testkit.so, the C shader test kit (mirage_testkit.h):
+#                             link a unit-test program with it (docs/shader-sdk.md, "Tools").
 #   mirage_add_shader_library(<name> SOURCES ... [DECLARATIONS <file.mi> ...] [NO_INSTALL])
 #                             builds <name>.so and installs it with its declarations
 #                             (mirageShaderLibrary.cmake documents it).
