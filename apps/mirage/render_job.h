@@ -28,6 +28,9 @@ struct RenderJobOptions {
     int verbosity = 4;          // -v N, mental ray's scale: 5 and up print progress lines
     TextureSettings textures;   // -T, --texture-cache, --texture-fallback, --make-tx, --texture-colorspace
     ColourSettings colour;      // --ocio-config, --working-space, --display, --view
+    // --debug-pixel X Y (raster, origin lower left; -1: off): render only that pixel, on one
+    // thread, print its shader calls to stdout and write no outputs.
+    int debug_pixel[2] = {-1, -1};
 };
 
 // The job's colour config: `settings`, with the options' `colorprofile` as the working space when
