@@ -1,0 +1,46 @@
+// Free-form surfaces tessellated into RefinedMesh triangles.
+//
+// Per surface: its two directions (basis_eval.h) over the rendered range [min, max] of each;
+// a grid of parameter lines chosen by the surface's `approximate surface` statement
+//   parametric u v           each segment (patch, knot span) in ceil(u * degree) steps
+//   regular parametric u v   the whole range in u by v steps
+//   length/distance/angle    adaptive: per patch the first level L (min..max subdivisions) whose
+//   (spatial, curvature,     2^L x 2^L cells meet the criteria (all of them, or one with `any`;
+//    view, any)              lengths in raster pixels with `view`); tree, grid and delaunay all
+//                            give this level search
+// and, because every patch of a column (row) takes that column's (row's) finest count, one
+// tensor grid per surface: patches of a surface share their boundary vertices, so there are no
+// cracks inside a surface. Trim and hole loops (trim.h) clip the grid's cells.
+// Without an approximation statement a surface is `parametric 1 1`.
+//
+// Per vertex: the position, the normal dP/du x dP/dv normalised (triangles are counter-
+// clockwise seen from it), dP/du and dP/dv when the surface has a `derivative` request of
+// order 1 (or none given), and one 3-float texture space per texture surface, each evaluated at
+// the same (u, v) mapped linearly from the surface's parameter domain onto the texture
+// surface's (mrLiquid writes both over the same domain, where this is the identity). A surface
+// without texture surfaces has no texture spaces, like a polygon without `t` references.
+//
+// `connect` statements: see refine_surfaces below.
+#pragma once
+#include <vector>
+
+#include "engine/core/diagnostics.h"
+#include "engine/refine/refine_view.h"
+#include "engine/refine/refined_mesh.h"
+#include "engine/scene/elements.h"
+
+namespace mirage {
+
+// Bounds whatever the file says: triangles per surface (more is reduced evenly, with a warning
+// `freeform-limit`) and surface evaluations spent searching adaptive levels.
+inline constexpr int64_t kMaxSurfaceTriangles = int64_t(1) << 22;
+inline constexpr int64_t kMaxAdaptiveEvaluations = int64_t(1) << 22;
+
+// Tessellates every surface of group `g` of object `o` (its bases in o.bases), one RefinedMesh
+// per surface appended to `out`, following the group's approximations. False after an error
+// (reported with the surface's location and a stable id); surfaces without errors are still
+// appended.
+bool refine_surfaces(const Object& o, const Group& g, const RefineView& view, std::vector<RefinedMesh>& out,
+                     Diagnostics& diags);
+
+}  // namespace mirage

@@ -1,0 +1,51 @@
+// Trim and hole loops of a free-form surface, and the surface's parameter grid clipped to them.
+//
+// A loop is a chain of curve segments (`"curve" tmin tmax`, curves of the group whose control
+// points' vectors are (u, v) points in the surface's parameter space, the same parameters as
+// its knot vectors and range), sampled under the `approximate trim` (or `approximate curve`)
+// statement naming the surface or the curve (default `parametric 1`: degree steps per
+// segment) and closed. Loops are oriented so the kept region is on their left: trim loops
+// counter-clockwise, holes clockwise; a point is kept where the loops' winding number is not
+// zero (with holes only, the whole range is the outer region).
+//
+// Clipping: every loop edge is split where it crosses a grid line (each crossing computed once,
+// so the two cells beside a grid line share it); a cell no loop crosses is kept or dropped
+// whole; a crossed cell becomes the polygons bounded by its loop pieces and the parts of its
+// own border inside the region, which are triangulated (engine/scene/triangulate). Loop
+// vertices lying on the grid's outer border are moved just outside it and the rest by a tiny
+// fixed offset, so that no loop vertex lies exactly on a grid line.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "engine/core/diagnostics.h"
+#include "engine/refine/refine_view.h"
+#include "engine/scene/elements.h"
+
+namespace mirage {
+
+struct TrimRegion {
+    std::vector<std::vector<double>> loops;  // closed polylines, (u, v) pairs, last != first
+    bool holes_only = false;                 // no trim loop: the range itself bounds the region
+    bool empty() const { return loops.empty(); }
+};
+
+// The surface's trim and hole loops sampled. `point` maps (u, v) to object space (for length
+// and distance criteria of adaptive curve approximations). False after an error (a missing
+// curve or basis, a malformed curve).
+bool build_trim_region(const Object& o, const Group& g, const Surface& s, const RefineView& view,
+                       const std::function<void(double, double, double*)>& point, TrimRegion& out, Diagnostics& diags);
+
+// The triangles of the grid U x V (grid point i + j*U.size()) kept by the region; points that
+// are not grid points get ids from U.size()*V.size() on, their (u, v) in extra_uv.
+struct ClippedGrid {
+    std::vector<double> extra_uv;
+    std::vector<uint32_t> triangles;  // counter-clockwise in (u, v)
+};
+void clip_grid(const std::vector<double>& U, const std::vector<double>& V, const TrimRegion& region, ClippedGrid& out);
+
+// True if (u, v) is inside the region (winding number not zero), for tests and specials.
+bool trim_inside(const TrimRegion& region, double u, double v);
+
+}  // namespace mirage
