@@ -20,15 +20,18 @@ const Basis* find_basis(const Object& o, const std::string& name) {
 }
 
 // A surface (or texture surface) evaluator: OpenSubdiv for bicubic patches, mirage's own
-// evaluation for every other degree (see bspline_patch.h).
+// evaluation for every other degree (see bspline_patch.h) and on the border of the rendered
+// range: there the hand evaluation weighs the border's control points alone (the others get
+// exact zeros), so two surfaces sharing border control points get bit-identical vertices,
+// whereas the conversion to B-spline form mixes in the interior points' rounding.
 struct PatchEvaluator {
     BasisDirection u, v;
     std::unique_ptr<TensorEvaluator> tensor;
     std::unique_ptr<BicubicPatches> bicubic;
 
-    void eval(double pu, double pv, double* p, double* du, double* dv) const {
+    void eval(double pu, double pv, double* p, double* du, double* dv, bool border = false) const {
         const size_t su = u.segment_at(pu), sv = v.segment_at(pv);
-        if (bicubic) bicubic->eval_in(su, sv, pu, pv, p, du, dv);
+        if (bicubic && !border) bicubic->eval_in(su, sv, pu, pv, p, du, dv);
         else tensor->eval_in(su, sv, pu, pv, p, du, dv);
     }
 };
@@ -78,7 +81,7 @@ bool make_evaluator(const Object& o, const Group& g, const Surface& s, const Sur
         }
     }
     if (e.u.degree == 3 && e.v.degree == 3) e.bicubic = std::make_unique<BicubicPatches>(e.u, e.v, 3, pts, weights);
-    else e.tensor = std::make_unique<TensorEvaluator>(e.u, &e.v, 3, std::move(pts), weights);
+    e.tensor = std::make_unique<TensorEvaluator>(e.u, &e.v, 3, std::move(pts), weights);
     return true;
 }
 
@@ -285,7 +288,7 @@ bool refine_surface(const Object& o, const Group& g, const Surface& s, const Ref
         pu = std::clamp(pu, umin, umax);
         pv = std::clamp(pv, vmin, vmax);
         double p[3], du[3], dv[3], n[3];
-        e.eval(pu, pv, p, du, dv);
+        e.eval(pu, pv, p, du, dv, pu == umin || pu == umax || pv == vmin || pv == vmax);
         cross(du, dv, n);
         double len = norm(n);
         if (!(len > 1e-12 * norm(du) * norm(dv)) || !(len > 0)) {
