@@ -1,12 +1,16 @@
 #include "engine/refine/freeform.h"
 
 #include <algorithm>
+#include <array>
+#include <functional>
+#include <unordered_map>
 #include <cmath>
 #include <memory>
 
 #include "engine/refine/approximation.h"
 #include "engine/refine/basis_eval.h"
 #include "engine/refine/bspline_patch.h"
+#include "engine/refine/connect.h"
 #include "engine/refine/trim.h"
 
 namespace mirage {
@@ -177,8 +181,52 @@ std::vector<double> lines(const std::vector<Span>& spans, const std::vector<int6
     return out;
 }
 
+// The boundary vertices of `mesh` on the curves of the connections naming surface s: those
+// within a millionth of the range of the curve as its trims sample it, with the parameter there.
+void find_curve_vertices(const Object& o, const Group& g, const Surface& s, const RefineView& view,
+                         const std::function<void(double, double, double*)>& point, const RefinedMesh& mesh,
+                         const std::vector<std::array<double, 2>>& vertex_uv, double width, double height,
+                         std::vector<CurveVertex>& out, Diagnostics& diags) {
+    std::vector<uint32_t> boundary;
+    {
+        std::unordered_map<uint64_t, int> uses;
+        auto key = [](uint32_t a, uint32_t b) { return (uint64_t(std::min(a, b)) << 32) | std::max(a, b); };
+        for (uint32_t t = 0; t < mesh.triangle_count(); ++t)
+            for (uint32_t x = 0; x < 3; ++x) ++uses[key(mesh.triangles[3 * t + x], mesh.triangles[3 * t + (x + 1) % 3])];
+        for (const auto& [k, n] : uses)
+            if (n == 1) boundary.push_back(uint32_t(k >> 32)), boundary.push_back(uint32_t(k));
+        std::sort(boundary.begin(), boundary.end());
+        boundary.erase(std::unique(boundary.begin(), boundary.end()), boundary.end());
+    }
+    const double tol = 1e-6 * std::max(width, height);
+    for (size_t ci = 0; ci < g.connections.size(); ++ci) {
+        const Connection& c = g.connections[ci];
+        for (int side = 0; side < 2; ++side) {
+            if ((side ? c.surface2 : c.surface1) != s.name) continue;
+            const std::string& curve = side ? c.curve2 : c.curve1;
+            if (std::none_of(g.curves.begin(), g.curves.end(), [&](const Curve& x) { return x.name == curve; })) continue;
+            std::vector<double> uv, ts;
+            const CurveSegment seg{curve, side ? c.min2 : c.min1, side ? c.max2 : c.max1};
+            if (!sample_trim_curve(o, g, s, seg, view, point, uv, ts, diags)) continue;
+            for (uint32_t v : boundary) {
+                const double pu = vertex_uv[v][0], pv = vertex_uv[v][1];
+                double best = tol, best_t = 0;
+                bool found = false;
+                for (size_t k = 0; k + 1 < ts.size(); ++k) {
+                    const double au = uv[2 * k], av = uv[2 * k + 1], bu = uv[2 * k + 2], bv = uv[2 * k + 3];
+                    const double du = bu - au, dv = bv - av, l2 = du * du + dv * dv;
+                    const double lam = l2 > 0 ? std::clamp(((pu - au) * du + (pv - av) * dv) / l2, 0.0, 1.0) : 0.0;
+                    const double d = std::hypot(au + lam * du - pu, av + lam * dv - pv);
+                    if (d <= best) best = d, best_t = ts[k] + lam * (ts[k + 1] - ts[k]), found = true;
+                }
+                if (found) out.push_back({v, static_cast<uint32_t>(ci), side, best_t});
+            }
+        }
+    }
+}
+
 bool refine_surface(const Object& o, const Group& g, const Surface& s, const RefineView& view, RefinedMesh& mesh,
-                    Diagnostics& diags) {
+                    std::vector<CurveVertex>& on_curves, Diagnostics& diags) {
     PatchEvaluator e;
     if (!make_evaluator(o, g, s, s.u, s.v, s.points, "", e, diags)) return false;
     const double umin = std::max(s.u.min, e.u.domain_min()), umax = std::min(s.u.max, e.u.domain_max());
@@ -280,6 +328,7 @@ bool refine_surface(const Object& o, const Group& g, const Surface& s, const Ref
     const uint32_t fpv = mesh.floats_per_vertex();
     mesh.vertex_data.resize(size_t(count) * fpv);
     const double eps_u = (umax - umin) * 1e-4, eps_v = (vmax - vmin) * 1e-4;
+    std::vector<std::array<double, 2>> vertex_uv(g.connections.empty() ? 0 : count);
     for (uint32_t id = 0; id < ids; ++id) {
         if (remap[id] == UINT32_MAX) continue;
         double pu, pv;
@@ -300,6 +349,7 @@ bool refine_surface(const Object& o, const Group& g, const Surface& s, const Ref
             cross(qu, qv, n);
             len = norm(n);
         }
+        if (!g.connections.empty()) vertex_uv[remap[id]] = {pu, pv};
         float* out = &mesh.vertex_data[size_t(remap[id]) * fpv];
         for (int k = 0; k < 3; ++k) out[k] = static_cast<float>(p[k]);
         for (int k = 0; k < 3; ++k) out[3 + k] = static_cast<float>(len > 0 ? n[k] / len : (k == 2 ? 1 : 0));
@@ -322,6 +372,7 @@ bool refine_surface(const Object& o, const Group& g, const Surface& s, const Ref
     }
     mesh.triangles.reserve(clipped.triangles.size());
     for (uint32_t id : clipped.triangles) mesh.triangles.push_back(remap[id]);
+    if (!g.connections.empty()) find_curve_vertices(o, g, s, view, point, mesh, vertex_uv, umax - umin, vmax - vmin, on_curves, diags);
     const uint32_t tris = mesh.triangle_count();
     if (s.label >= 0) {
         mesh.materials.assign(tris, static_cast<uint32_t>(std::min<int64_t>(s.label, UINT32_MAX - 1)));
@@ -339,16 +390,20 @@ bool refine_surfaces(const Object& o, const Group& g, const RefineView& view, st
     bool ok = true;
     const size_t first = out.size();
     std::vector<const Surface*> made;
+    std::vector<std::vector<CurveVertex>> on_curves;
     for (const Surface& s : g.surfaces) {
         RefinedMesh mesh;
-        if (!refine_surface(o, g, s, view, mesh, diags)) {
+        std::vector<CurveVertex> curve_vertices;
+        if (!refine_surface(o, g, s, view, mesh, curve_vertices, diags)) {
             ok = false;
             continue;
         }
         out.push_back(std::move(mesh));
         made.push_back(&s);
+        on_curves.push_back(std::move(curve_vertices));
     }
-    (void)first;
+    if (!g.connections.empty())
+        connect_surfaces(g, made, std::span<RefinedMesh>(out.data() + first, out.size() - first), on_curves, diags);
     return ok;
 }
 

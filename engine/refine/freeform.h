@@ -20,7 +20,8 @@
 // surface's (mrLiquid writes both over the same domain, where this is the identity). A surface
 // without texture surfaces has no texture spaces, like a polygon without `t` references.
 //
-// `connect` statements: see refine_surfaces below.
+// `connect` statements between the group's surfaces close the seams along trim curves
+// (connect.h: both sides get the union of their boundary vertices).
 #pragma once
 #include <vector>
 

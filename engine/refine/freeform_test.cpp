@@ -451,6 +451,67 @@ end object
     expect_consistent_winding(r.meshes[1]);
 }
 
+TEST(Freeform, ConnectedSurfacesGetTheUnionOfTheirSharedBoundary) {
+    // "a": the unit square, trimmed along its border by four lines; "b": a bicubic Bezier
+    // patch from x = 1 to 2 bulging in z, flat along x = 1, untrimmed. Refined at different
+    // rates (3 and 7 steps along the shared edge), connected along a's right and b's left line
+    // (b's runs downwards: min2 > max2).
+    const std::string text = R"(
+object "o" visible on
+  basis "b1" bezier 1
+  basis "b3" bezier 3
+  group
+    0 0 0  1 0 0  0 1 0  1 1 0
+    1 0 0  1.3333 0 0.5  1.6667 0 0.5  2 0 0
+    1 0.3333 0  1.3333 0.3333 1  1.6667 0.3333 1  2 0.3333 0
+    1 0.6667 0  1.3333 0.6667 1  1.6667 0.6667 1  2 0.6667 0
+    1 1 0  1.3333 1 0.5  1.6667 1 0.5  2 1 0
+    0 1 0  0 0 0
+    v 0 v 1 v 2 v 3 v 4 v 5 v 6 v 7 v 8 v 9 v 10 v 11 v 12 v 13 v 14 v 15 v 16 v 17 v 18 v 19
+    v 20 v 21
+    curve "bottom" "b1" 0. 1. 0 1
+    curve "right" "b1" 0. 1. 1 3
+    curve "top" "b1" 0. 1. 3 2
+    curve "left" "b1" 0. 1. 2 0
+    curve "bleft" "b1" 0. 1. 20 21
+    surface "a" "m" "b1" 0. 1. 0. 1.  "b1" 0. 1. 0. 1.  0 1 2 3
+      trim "bottom" 0. 1. "right" 0. 1. "top" 0. 1. "left" 0. 1.
+    surface "b" "m" "b3" 0. 1. 0. 1.  "b3" 0. 1. 0. 1.
+      4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19
+    connect "a" "right" 0. 1. "b" "bleft" 1. 0.
+    approximate surface regular parametric 3 3 "a"
+    approximate surface regular parametric 5 7 "b"
+  end group
+end object
+)";
+    Refined r(text);
+    ASSERT_TRUE(r.ok);
+    EXPECT_TRUE(r.ids.empty()) << r.ids.size();
+    ASSERT_EQ(r.meshes.size(), 2u);
+    auto edge = [](const RefinedMesh& m) {
+        std::set<std::tuple<float, float, float>> s;
+        for (uint32_t v = 0; v < m.vertex_count(); ++v) {
+            const float* f = &m.vertex_data[size_t(v) * m.floats_per_vertex()];
+            if (std::fabs(f[0] - 1) < 1e-4) s.insert({f[0], f[1], f[2]});
+        }
+        return s;
+    };
+    const auto ea = edge(r.meshes[0]), eb = edge(r.meshes[1]);
+    EXPECT_EQ(ea.size(), 10u);  // 4 + 8 - the two shared corners
+    EXPECT_EQ(ea, eb);
+    EXPECT_NEAR(area(r.meshes[0]), 1, 1e-6);
+    for (const RefinedMesh& m : r.meshes) {
+        for (const auto& [e, n] : edge_uses(m)) EXPECT_LE(n, 2);
+        expect_consistent_winding(m);
+        EXPECT_EQ(m.materials.size(), m.triangle_count());
+    }
+    // A connection naming a missing surface is a warning, nothing else changes.
+    std::string bad = text;
+    bad.replace(bad.find("connect \"a\""), 11, "connect \"x\"");
+    Refined w(bad);
+    EXPECT_EQ(w.ids, std::vector<std::string>{"freeform-connect"});
+}
+
 TEST(Freeform, MismatchedCountsAndBadKnotsAreLocatedErrors) {
     const std::string text = R"(
 object "o" visible on

@@ -92,7 +92,7 @@ int curve_steps(const ResolvedApproximation& r, const BasisDirection& d, const T
 // Appends the samples of `seg` (its first point too) to `out` as (u, v) pairs.
 bool sample_segment(const Object& o, const Group& g, const Surface& s, const CurveSegment& seg, const RefineView& view,
                     const std::function<void(double, double, double*)>& point, std::vector<double>& out,
-                    int64_t& budget, Diagnostics& diags) {
+                    int64_t& budget, Diagnostics& diags, std::vector<double>* params = nullptr) {
     const Curve* c = find_curve(g, seg.curve);
     if (!c) {
         diags.error(s.loc, "freeform-trim", "surface \"" + s.name + "\" trims with curve \"" + seg.curve +
@@ -169,6 +169,16 @@ bool sample_segment(const Object& o, const Group& g, const Surface& s, const Cur
     budget -= static_cast<int64_t>(ts.size());
     ts.push_back(hi_t);  // the end, dropped below as the next segment's start (or the loop's)
     if (t0 > t1) std::reverse(ts.begin(), ts.end());
+    if (params) {  // every sample, the end too
+        for (double t : ts) {
+            double uv[2];
+            e.eval(t, 0, uv, nullptr, nullptr);
+            out.push_back(uv[0]);
+            out.push_back(uv[1]);
+            params->push_back(t);
+        }
+        return true;
+    }
     for (size_t k = 0; k + 1 < ts.size(); ++k) {
         double uv[2];
         e.eval(ts[k], 0, uv, nullptr, nullptr);
@@ -216,6 +226,13 @@ int winding(const TrimRegion& r, double u, double v) {
 }  // namespace
 
 bool trim_inside(const TrimRegion& region, double u, double v) { return winding(region, u, v) != 0; }
+
+bool sample_trim_curve(const Object& o, const Group& g, const Surface& s, const CurveSegment& seg,
+                       const RefineView& view, const std::function<void(double, double, double*)>& point,
+                       std::vector<double>& uv, std::vector<double>& t, Diagnostics& diags) {
+    int64_t budget = kMaxLoopPoints;
+    return sample_segment(o, g, s, seg, view, point, uv, budget, diags, &t);
+}
 
 bool build_trim_region(const Object& o, const Group& g, const Surface& s, const RefineView& view,
                        const std::function<void(double, double, double*)>& point, TrimRegion& out, Diagnostics& diags) {

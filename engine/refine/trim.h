@@ -37,6 +37,12 @@ struct TrimRegion {
 bool build_trim_region(const Object& o, const Group& g, const Surface& s, const RefineView& view,
                        const std::function<void(double, double, double*)>& point, TrimRegion& out, Diagnostics& diags);
 
+// One curve segment sampled as the trim loops sample it (the same approximation), end points
+// included: (u, v) pairs and the curve parameter of each. For `connect`.
+bool sample_trim_curve(const Object& o, const Group& g, const Surface& s, const CurveSegment& seg,
+                       const RefineView& view, const std::function<void(double, double, double*)>& point,
+                       std::vector<double>& uv, std::vector<double>& t, Diagnostics& diags);
+
 // The triangles of the grid U x V (grid point i + j*U.size()) kept by the region; points that
 // are not grid points get ids from U.size()*V.size() on, their (u, v) in extra_uv.
 struct ClippedGrid {
