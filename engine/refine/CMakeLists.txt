@@ -12,6 +12,8 @@ if(MIRAGE_BUILD_TESTS)
   file(GLOB refine_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
   add_executable(refine_tests ${refine_test_sources})
   target_link_libraries(refine_tests PRIVATE mirage::refine mirage::parser mirage::dep::opensubdiv GTest::gtest_main)
+  # The example scenes with free-form surfaces (tests/render/scenes) are read by freeform_test.
+  target_compile_definitions(refine_tests PRIVATE MIRAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   mirage_target_warnings(refine_tests)
   gtest_discover_tests(refine_tests TEST_PREFIX "refine." DISCOVERY_TIMEOUT 60)
 endif()

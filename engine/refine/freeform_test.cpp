@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <set>
 
 #include "engine/refine/trim.h"
@@ -22,17 +24,21 @@ struct Refined {
     bool read_ok = false, ok = false;
     std::vector<std::string> ids;  // errors and warnings of refinement, in order
 
-    explicit Refined(const std::string& text, RefineView view = {}) {
+    // Reads `text` and refines the groups of the objects named (by default "o").
+    explicit Refined(const std::string& text, RefineView view = {}, std::vector<std::string> objects = {"o"}) {
         diags.set_max_errors(100);
         ReaderOptions opt;
         opt.use_env_include_path = false;
+        opt.include_dirs = {std::string(MIRAGE_SOURCE_DIR) + "/plugins/base"};
         Reader r(db, files, diags, opt);
         read_ok = r.read_string("t.mi", text);
         const size_t before = diags.all().size();
-        const Object* o = db.find_as<Object>("o", ElementKind::object);
-        if (!o) return;
-        ok = true;
-        for (const Group& g : o->groups) ok &= refine_surfaces(*o, g, view, meshes, diags);
+        for (const std::string& name : objects) {
+            const Object* o = db.find_as<Object>(name, ElementKind::object);
+            if (!o) return;
+            ok = true;
+            for (const Group& g : o->groups) ok &= refine_surfaces(*o, g, view, meshes, diags);
+        }
         for (size_t i = before; i < diags.all().size(); ++i) ids.push_back(diags.all()[i].id);
     }
 };
@@ -557,6 +563,49 @@ TEST(Freeform, HostileDegreeAndSubdivisionsAreBounded) {
     capped.replace(capped.find("100000 100000"), 13, "100 100 max 5000");
     Refined c(capped);
     EXPECT_LE(c.meshes[0].triangle_count(), 5000u);
+}
+
+std::string scene(const std::string& name) {
+    std::ifstream f(std::string(MIRAGE_SOURCE_DIR) + "/tests/render/scenes/" + name);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+}
+
+TEST(Freeform, ExampleScenesRefineAsTheirCommentsSay) {
+    Refined t(scene("freeform_trimmed.mi"), {}, {"trimmed"});
+    ASSERT_TRUE(t.read_ok);
+    ASSERT_TRUE(t.ok);
+    EXPECT_TRUE(t.ids.empty());
+    ASSERT_EQ(t.meshes.size(), 1u);
+    EXPECT_NEAR(area(t.meshes[0]), M_PI * 2.25 - 1, 0.01);
+    for (uint32_t v = 0; v < t.meshes[0].vertex_count(); ++v) {
+        const P3 p = position(t.meshes[0], v);
+        EXPECT_NEAR(p.z, 0, 1e-6);
+        EXPECT_LE(std::hypot(p.x, p.y), 1.5 + 1e-5);
+        EXPECT_FALSE(std::fabs(p.x) < 0.5 - 1e-5 && std::fabs(p.y) < 0.5 - 1e-5);
+    }
+    Refined p(scene("freeform_patches.mi"), {}, {"dome", "halfcyl", "pair"});
+    ASSERT_TRUE(p.read_ok);
+    ASSERT_TRUE(p.ok);
+    EXPECT_TRUE(p.ids.empty());
+    ASSERT_EQ(p.meshes.size(), 4u);
+    EXPECT_TRUE(p.meshes[0].has_derivs);
+    for (const RefinedMesh& m : p.meshes) {
+        expect_consistent_winding(m);
+        for (uint32_t v = 0; v < m.vertex_count(); ++v) EXPECT_GT(attribute(m, v, m.normal_offset()).z, -1e-5);
+    }
+    // The connected pair: the seam x = 0 has the same vertices on both sides.
+    auto seam = [](const RefinedMesh& m) {
+        std::set<std::tuple<float, float, float>> s;
+        for (uint32_t v = 0; v < m.vertex_count(); ++v) {
+            const float* f = &m.vertex_data[size_t(v) * m.floats_per_vertex()];
+            if (std::fabs(f[0]) < 1e-5) s.insert({f[0], f[1], f[2]});
+        }
+        return s;
+    };
+    EXPECT_EQ(seam(p.meshes[2]), seam(p.meshes[3]));
+    EXPECT_EQ(seam(p.meshes[2]).size(), 6u + 15u - 2u);  // 2 x 3 and 5 x 3 steps, corners shared
 }
 
 }  // namespace
