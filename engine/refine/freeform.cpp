@@ -79,12 +79,17 @@ bool make_evaluator(const Object& o, const Group& g, const Surface& s, const Sur
         const Vec3f& p = g.vectors[vi];
         pts.insert(pts.end(), {double(p.x), double(p.y), double(p.z)});
         weights.push_back(cp.weight);
-        if (!std::isfinite(cp.weight) || ((e.u.rational || e.v.rational) && cp.weight <= 0)) {
-            diags.error(s.loc, "freeform-params", "surface \"" + s.name + "\"" + what + " has a weight that is not positive");
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || !std::isfinite(cp.weight) ||
+            ((e.u.rational || e.v.rational) && cp.weight <= 0)) {
+            diags.error(s.loc, "freeform-params", "surface \"" + s.name + "\"" + what +
+                                                      " has a control point or weight that is not finite (or a weight that is not positive)");
             return false;
         }
     }
-    if (e.u.degree == 3 && e.v.degree == 3) e.bicubic = std::make_unique<BicubicPatches>(e.u, e.v, 3, pts, weights);
+    // OpenSubdiv holds 16 converted points per patch: beyond 64K patches (a file of a million
+    // control points) mirage's own evaluation is used instead, which needs no copy.
+    if (e.u.degree == 3 && e.v.degree == 3 && e.u.segments.size() * e.v.segments.size() <= 65536)
+        e.bicubic = std::make_unique<BicubicPatches>(e.u, e.v, 3, pts, weights);
     e.tensor = std::make_unique<TensorEvaluator>(e.u, &e.v, 3, std::move(pts), weights);
     return true;
 }

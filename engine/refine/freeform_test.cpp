@@ -417,6 +417,43 @@ end object
     EXPECT_EQ(r.meshes[0].triangle_count(), 32u);
 }
 
+TEST(Freeform, SpecialPointsBecomeVertices) {
+    const std::string text = R"(
+object "o" visible on
+  basis "b1" bezier 1
+  group
+    0 0 0  1 0 0  0 1 0  1 1 0  0.3 0.7 0
+    v 0 v 1 v 2 v 3 v 4
+    surface "s" "m" "b1" 0. 1. 0. 1.  "b1" 0. 1. 0. 1.  0 1 2 3
+      special 4
+    approximate surface regular parametric 2 2 "s"
+  end group
+end object
+)";
+    Refined r(text);
+    ASSERT_TRUE(r.ok);
+    const RefinedMesh& m = r.meshes[0];
+    EXPECT_EQ(m.triangle_count(), 3u * 2u + 4u);
+    bool found = false;
+    for (uint32_t v = 0; v < m.vertex_count(); ++v) {
+        const P3 p = position(m, v);
+        found |= std::fabs(p.x - 0.3) < 1e-6 && std::fabs(p.y - 0.7) < 1e-6;
+    }
+    EXPECT_TRUE(found);
+    EXPECT_NEAR(area(m), 1, 1e-6);
+    expect_consistent_winding(m);
+}
+
+TEST(Freeform, HostileTrimSamplingIsAnError) {
+    std::string text = kTrimmed;
+    text.replace(text.find("%s"), 2, "4 4");
+    text.replace(text.find("  end group"), 0, "    approximate trim parametric 1e12 \"s\"\n");
+    Refined r(text);
+    EXPECT_FALSE(r.ok);
+    EXPECT_EQ(r.ids, std::vector<std::string>{"freeform-limit"});
+    EXPECT_TRUE(r.meshes.empty());
+}
+
 TEST(Freeform, AdjacentSurfacesSharingAnEdgeHaveIdenticalEdgeVertices) {
     // Two bicubic Bezier patches sharing the column x = 3; the second is written with its u
     // running the other way, and both are refined at the same rate along the edge.

@@ -47,7 +47,8 @@ void reverse_loop(std::vector<double>& p) {
 int curve_steps(const ResolvedApproximation& r, const BasisDirection& d, const TensorEvaluator& e, double t0, double t1,
                 const RefineView& view, const std::function<void(double, double, double*)>& point) {
     using M = ResolvedApproximation::Method;
-    if (r.method == M::parametric) return std::max(1, static_cast<int>(std::ceil(r.u * d.degree - 1e-9)));
+    if (r.method == M::parametric)
+        return static_cast<int>(std::clamp(std::ceil(r.u * d.degree - 1e-9), 1.0, double(kMaxLoopPoints)));
     if (r.method == M::regular_parametric) return 0;  // decided for the whole segment list
     // Adaptive: the first level whose chords meet the criteria.
     for (int level = r.min_subdivisions;; ++level) {
@@ -128,6 +129,12 @@ bool sample_segment(const Object& o, const Group& g, const Surface& s, const Cur
         pts.push_back(g.vectors[vi].x);
         pts.push_back(g.vectors[vi].y);
         weights.push_back(cp.weight);
+        if (!std::isfinite(pts[pts.size() - 2]) || !std::isfinite(pts.back()) || !std::isfinite(cp.weight) ||
+            (d.rational && cp.weight <= 0)) {
+            diags.error(c->loc, "freeform-params", "curve \"" + c->name + "\" has a control point or weight that is not finite "
+                                                   "(or a weight that is not positive)");
+            return false;
+        }
     }
     TensorEvaluator e(d, nullptr, 2, std::move(pts), weights);
     const double lo = d.domain_min(), hi = d.domain_max();
@@ -146,7 +153,7 @@ bool sample_segment(const Object& o, const Group& g, const Surface& s, const Cur
     const double lo_t = std::min(t0, t1), hi_t = std::max(t0, t1);
     std::vector<double> ts;
     if (r.method == ResolvedApproximation::Method::regular_parametric) {
-        const int n = std::max(1, static_cast<int>(std::ceil(r.u - 1e-9)));
+        const int n = static_cast<int>(std::clamp(std::ceil(r.u - 1e-9), 1.0, double(kMaxLoopPoints)));
         for (int k = 0; k < n; ++k) ts.push_back(lo_t + (hi_t - lo_t) * k / n);
     } else {
         for (size_t k = d.segment_at(lo_t); k < d.segments.size(); ++k) {
@@ -240,7 +247,20 @@ bool build_trim_region(const Object& o, const Group& g, const Surface& s, const 
     bool any_trim = false;
     int64_t budget = kMaxLoopPoints;
     for (const TrimLoop& loop : s.loops) {
-        if (loop.kind == TrimKind::special) continue;  // special points and curves: not inserted
+        if (loop.kind == TrimKind::special) {
+            const uint32_t stride = g.layout.stride();
+            for (const Special& sp : loop.specials) {
+                const size_t slot = size_t(sp.vertex) * stride;
+                const uint32_t vi = slot < g.vertices.size() ? g.vertices[slot] : UINT32_MAX;
+                if (vi >= g.vectors.size() || !std::isfinite(g.vectors[vi].x) || !std::isfinite(g.vectors[vi].y)) {
+                    diags.error(s.loc, "freeform-trim", "surface \"" + s.name + "\" has a special point without a finite vector");
+                    return false;
+                }
+                out.specials.push_back(g.vectors[vi].x);
+                out.specials.push_back(g.vectors[vi].y);
+            }
+            continue;  // special curves: not inserted
+        }
         std::vector<double> p;
         for (const CurveSegment& seg : loop.curves)
             if (!sample_segment(o, g, s, seg, view, point, p, budget, diags)) return false;
@@ -255,6 +275,12 @@ bool build_trim_region(const Object& o, const Group& g, const Surface& s, const 
         out.loops.push_back(std::move(p));
     }
     out.holes_only = !any_trim && !out.loops.empty();
+    // Trim points are finite, or the clipping would mis-sort them.
+    for (const std::vector<double>& l : out.loops)
+        if (!std::all_of(l.begin(), l.end(), [](double x) { return std::isfinite(x); })) {
+            diags.error(s.loc, "freeform-trim", "surface \"" + s.name + "\" has a trim or hole curve with points that are not finite");
+            return false;
+        }
     return true;
 }
 
@@ -264,9 +290,30 @@ void clip_grid(const std::vector<double>& U, const std::vector<double>& V, const
     const uint32_t NU = static_cast<uint32_t>(U.size()), NV = static_cast<uint32_t>(V.size());
     if (NU < 2 || NV < 2) return;
     auto grid_id = [&](uint32_t i, uint32_t j) { return j * NU + i; };
+    const uint32_t base = NU * NV;
+    auto cell_of = [](const std::vector<double>& L, double x) -> int64_t {
+        if (!(x > L.front() && x < L.back())) return -1;
+        return static_cast<int64_t>(std::upper_bound(L.begin(), L.end(), x) - L.begin()) - 1;
+    };
+    // Special points by cell (the first of a cell is used).
+    std::vector<std::pair<uint64_t, uint32_t>> special_cells;
+    for (size_t k = 0; k + 1 < region_in.specials.size(); k += 2) {
+        const int64_t ci = cell_of(U, region_in.specials[k]), cj = cell_of(V, region_in.specials[k + 1]);
+        if (ci >= 0 && cj >= 0) special_cells.push_back({uint64_t(cj) * (NU - 1) + uint64_t(ci), static_cast<uint32_t>(k / 2)});
+    }
+    std::sort(special_cells.begin(), special_cells.end());
     auto full_cell = [&](uint32_t i, uint32_t j) {
         const uint32_t a = grid_id(i, j), b = grid_id(i + 1, j), c = grid_id(i + 1, j + 1), d = grid_id(i, j + 1);
-        out.triangles.insert(out.triangles.end(), {a, b, c, a, c, d});
+        const uint64_t cell = uint64_t(j) * (NU - 1) + i;
+        auto it = std::lower_bound(special_cells.begin(), special_cells.end(), std::make_pair(cell, 0u));
+        if (it == special_cells.end() || it->first != cell) {
+            out.triangles.insert(out.triangles.end(), {a, b, c, a, c, d});
+            return;
+        }
+        out.extra_uv.push_back(region_in.specials[2 * it->second]);
+        out.extra_uv.push_back(region_in.specials[2 * it->second + 1]);
+        const uint32_t p = base + static_cast<uint32_t>(out.extra_uv.size() / 2 - 1);
+        out.triangles.insert(out.triangles.end(), {a, b, p, b, c, p, c, d, p, d, a, p});
     };
     if (region_in.empty()) {
         for (uint32_t j = 0; j + 1 < NV; ++j)
@@ -289,7 +336,6 @@ void clip_grid(const std::vector<double>& U, const std::vector<double>& V, const
             else if (std::fabs(v - V.back()) <= ev) v = V.back() + 100 * ev;
             else v += 0.271828183 * ev;
         }
-    const uint32_t base = NU * NV;
     auto new_point = [&](double u, double v) {
         out.extra_uv.push_back(u);
         out.extra_uv.push_back(v);
@@ -298,10 +344,6 @@ void clip_grid(const std::vector<double>& U, const std::vector<double>& V, const
     auto uv_of = [&](uint32_t id, double& u, double& v) {
         if (id < base) u = U[id % NU], v = V[id / NU];
         else u = out.extra_uv[2 * (id - base)], v = out.extra_uv[2 * (id - base) + 1];
-    };
-    auto cell_of = [](const std::vector<double>& L, double x) -> int64_t {
-        if (x <= L.front() || x >= L.back()) return -1;
-        return static_cast<int64_t>(std::upper_bound(L.begin(), L.end(), x) - L.begin()) - 1;
     };
     // Pieces: loop edges split at grid lines, each inside one cell.
     struct Piece {

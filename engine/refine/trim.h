@@ -8,6 +8,10 @@
 // counter-clockwise, holes clockwise; a point is kept where the loops' winding number is not
 // zero (with holes only, the whole range is the outer region).
 //
+// Special points (vectors (u, v) of the vertices a `special` loop lists) become vertices of the
+// tessellation where they fall in a cell no loop crosses (the cell is fanned around the first
+// one); special curves, and special points in crossed cells, are not inserted yet.
+//
 // Clipping: every loop edge is split where it crosses a grid line (each crossing computed once,
 // so the two cells beside a grid line share it); a cell no loop crosses is kept or dropped
 // whole; a crossed cell becomes the polygons bounded by its loop pieces and the parts of its
@@ -28,6 +32,7 @@ namespace mirage {
 struct TrimRegion {
     std::vector<std::vector<double>> loops;  // closed polylines, (u, v) pairs, last != first
     bool holes_only = false;                 // no trim loop: the range itself bounds the region
+    std::vector<double> specials;            // `special` points, (u, v) pairs
     bool empty() const { return loops.empty(); }
 };
 
