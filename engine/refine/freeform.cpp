@@ -119,13 +119,16 @@ std::vector<Span> spans_in(const BasisDirection& d, double lo, double hi) {
 // Adaptive level of one patch: the first level from min_subdivisions on whose cells meet the
 // criteria; `evaluations` counts down the budget.
 int adaptive_level(const PatchEvaluator& e, const ResolvedApproximation& r, const RefineView& view, Span su, Span sv,
-                   int64_t& evaluations) {
+                   int64_t& evaluations, bool& out_of_budget) {
     std::vector<double> P, N;
     for (int level = r.min_subdivisions;; ++level) {
         if (level >= r.max_subdivisions) return r.max_subdivisions;
         const int n = 1 << level;
         const int64_t cost = int64_t(n + 1) * (n + 1) + int64_t(n) * n;
-        if (cost > evaluations) return level;
+        if (cost > evaluations) {
+            out_of_budget = true;
+            return level;
+        }
         evaluations -= cost;
         P.assign(size_t(n + 1) * (n + 1) * 3, 0);
         N.assign(P.size(), 0);
@@ -263,22 +266,19 @@ bool refine_surface(const Object& o, const Group& g, const Surface& s, const Ref
     } else if (r.method == M::regular_parametric) {
         // u by v steps over the whole range, one span.
         auto count = [](double f) { return static_cast<int64_t>(std::clamp(std::ceil(f - 1e-9), 1.0, double(kMaxSurfaceTriangles))); };
-        const std::vector<Span> whole_u = {{umin, umax}}, whole_v = {{vmin, vmax}};
-        const std::vector<double> U = lines(whole_u, {count(r.u)}), V = lines(whole_v, {count(r.v)});
-        (void)U, (void)V;
         nu = {count(r.u)};
         nv = {count(r.v)};
     } else {
-        int64_t budget = kMaxAdaptiveEvaluations;
+        // Each patch gets an equal share of the evaluations (at least 256).
+        const int64_t patches = int64_t(su.size()) * int64_t(sv.size());
+        const int64_t share = std::max<int64_t>(256, kMaxAdaptiveEvaluations / patches);
         for (size_t j = 0; j < sv.size(); ++j)
             for (size_t i = 0; i < su.size(); ++i) {
-                const int64_t before = budget;
-                const int level = adaptive_level(e, r, view, su[i], sv[j], budget);
-                if (budget == before && level < r.max_subdivisions && level > r.min_subdivisions) limited = true;
+                int64_t budget = share;
+                const int level = adaptive_level(e, r, view, su[i], sv[j], budget, limited);
                 nu[i] = std::max<int64_t>(nu[i], int64_t(1) << level);
                 nv[j] = std::max<int64_t>(nv[j], int64_t(1) << level);
             }
-        if (budget <= 0) limited = true;
     }
     const std::vector<Span> span_u = r.method == M::regular_parametric ? std::vector<Span>{{umin, umax}} : su;
     const std::vector<Span> span_v = r.method == M::regular_parametric ? std::vector<Span>{{vmin, vmax}} : sv;

@@ -33,9 +33,11 @@
 namespace mirage {
 
 // Bounds whatever the file says: triangles per surface (more is reduced evenly, with a warning
-// `freeform-limit`) and surface evaluations spent searching adaptive levels.
+// `freeform-limit`) and surface evaluations spent searching adaptive levels (shared equally by
+// the patches, at least 256 each; a patch out of its share takes the first level it could not
+// test).
 inline constexpr int64_t kMaxSurfaceTriangles = int64_t(1) << 22;
-inline constexpr int64_t kMaxAdaptiveEvaluations = int64_t(1) << 22;
+inline constexpr int64_t kMaxAdaptiveEvaluations = int64_t(1) << 18;
 
 // Tessellates every surface of group `g` of object `o` (its bases in o.bases), one RefinedMesh
 // per surface appended to `out`, following the group's approximations. False after an error

@@ -444,6 +444,14 @@ end object
     expect_consistent_winding(m);
 }
 
+TEST(Freeform, AdaptiveSearchStopsAtItsBudget) {
+    Refined r(with(kCylinder, R"(approximate surface angle 0.0001 0 12 "s")"));
+    ASSERT_TRUE(r.ok);
+    EXPECT_EQ(r.ids, std::vector<std::string>{"freeform-limit"});
+    EXPECT_LE(int64_t(r.meshes[0].triangle_count()), kMaxSurfaceTriangles);
+    EXPECT_GE(r.meshes[0].triangle_count(), 4u * 256u * 256u * 2u);  // it got far before stopping
+}
+
 TEST(Freeform, HostileTrimSamplingIsAnError) {
     std::string text = kTrimmed;
     text.replace(text.find("%s"), 2, "4 4");
