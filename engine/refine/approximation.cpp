@@ -76,12 +76,17 @@ ResolvedApproximation resolve_approximation(const Approximation& a, Diagnostics&
 }
 
 const Approximation* approximation_for(const Group& g, std::string_view target, std::string_view name) {
+    // mirage makes one tessellation for every ray type: statements flagged for other rays only
+    // (`shadow approximate ...`, `trace approximate ...`) yield to unflagged or `visible` ones.
     const Approximation* found = nullptr;
+    const Approximation* flagged = nullptr;
     for (const Approximation& a : g.approximations) {
         if (a.target != target) continue;
-        if (a.names.empty() || std::find(a.names.begin(), a.names.end(), name) != a.names.end()) found = &a;
+        if (!a.names.empty() && std::find(a.names.begin(), a.names.end(), name) == a.names.end()) continue;
+        const bool for_eye = a.flags.empty() || std::find(a.flags.begin(), a.flags.end(), "visible") != a.flags.end();
+        (for_eye ? found : flagged) = &a;
     }
-    return found;
+    return found ? found : flagged;
 }
 
 }  // namespace mirage

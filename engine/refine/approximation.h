@@ -14,7 +14,9 @@
 //   min max                   the subdivision levels allowed (default 0 5, `fine` 0 7)
 //   max n | samples n         a bound on triangles (`max`) / samples per ... (kept, unused)
 // Which approximation applies to what: approximation_for() picks the last statement of the
-// group whose target and names match (later statements override earlier ones, as in a file).
+// group whose target and names match (later statements override earlier ones, as in a file);
+// statements flagged for other rays only (`shadow approximate ...`) count only when no other
+// matches, as mirage tessellates once for all rays.
 #pragma once
 #include <cstdint>
 #include <string>

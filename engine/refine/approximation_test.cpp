@@ -77,5 +77,19 @@ TEST(Approximation, TheLastMatchingStatementWins) {
     EXPECT_EQ(approximation_for(g, "ccmesh", "s2"), nullptr);
 }
 
+TEST(Approximation, StatementsFlaggedForOtherRaysYieldToTheEyesOnes) {
+    Group g;
+    Approximation plain, shadow_only, visible;
+    plain.target = shadow_only.target = visible.target = "surface";
+    shadow_only.flags = {"shadow"};
+    visible.flags = {"visible", "shadow"};
+    g.approximations = {plain, shadow_only};
+    EXPECT_EQ(approximation_for(g, "surface", "s"), &g.approximations[0]);
+    g.approximations = {shadow_only};
+    EXPECT_EQ(approximation_for(g, "surface", "s"), &g.approximations[0]);
+    g.approximations = {plain, shadow_only, visible};
+    EXPECT_EQ(approximation_for(g, "surface", "s"), &g.approximations[2]);
+}
+
 }  // namespace
 }  // namespace mirage
