@@ -5,7 +5,7 @@
 # position independent. -fno-semantic-interposition keeps calls inside them direct and
 # inlinable, as in the executables (the library exports only mi_* and mtk_*, nothing interposes).
 set(MIRAGE_TESTKIT_ENGINE_LIBS mirage_core mirage_scene mirage_parser mirage_host mirage_shader_bench
-    mirage_texture mirage_build_info mirage_shader_api)
+    mirage_texture mirage_colour mirage_build_info mirage_shader_api)
 set_target_properties(${MIRAGE_TESTKIT_ENGINE_LIBS} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 foreach(lib ${MIRAGE_TESTKIT_ENGINE_LIBS})
   target_compile_options(${lib} PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)

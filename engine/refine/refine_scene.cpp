@@ -4,6 +4,7 @@
 #include <limits>
 #include <unordered_map>
 
+#include "engine/refine/freeform.h"
 #include "engine/refine/subdiv.h"
 #include "engine/scene/elements.h"
 
@@ -65,7 +66,7 @@ RefineView refine_view_of(const FlatScene& scene, const Placement& placement) {
 
 bool needs_refinement(const Object& o) {
     for (const Group& g : o.groups)
-        if (!g.ccmeshes.empty() || !g.subdivision_surfaces.empty()) return true;
+        if (!g.ccmeshes.empty() || !g.subdivision_surfaces.empty() || !g.surfaces.empty()) return true;
     return false;
 }
 
@@ -101,7 +102,10 @@ RefinedScene refine_scene(const FlatScene& scene, Diagnostics& diags, const Disp
         const Nearest& n = nearest[o];
         const RefineView view = refine_view_of(scene, *n.placement);
         std::vector<RefinedMesh> meshes;
-        for (const Group& g : o->groups) refine_subdivision_surfaces(*o, g, view, meshes, diags);
+        for (const Group& g : o->groups) {
+            refine_surfaces(*o, g, view, meshes, diags);
+            refine_subdivision_surfaces(*o, g, view, meshes, diags);
+        }
         if (displacing) {
             std::unique_ptr<Displacer> displacer = displacer_for(*o, *n.placement);
             if (displacer) {

@@ -27,7 +27,7 @@ struct Object;
 // The view of a placement: its local_to_world followed by the job camera's world_to_camera.
 RefineView refine_view_of(const FlatScene& scene, const Placement& placement);
 
-// True if `o` has geometry that always needs refinement (subdivision and free-form surfaces).
+// True if `o` has geometry that always needs refinement (free-form and subdivision surfaces).
 bool needs_refinement(const Object& o);
 
 // Makes the displacer for one placement of an object (null: nothing displaces there).

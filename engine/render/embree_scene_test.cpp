@@ -816,3 +816,67 @@ instance "c" "cube" end instance
 
 }  // namespace
 }  // namespace mirage
+
+namespace mirage {
+namespace {
+
+// Two bicubic Bezier patches tessellated at different rates (2 and 5 per side) and joined by
+// `connect` (engine/refine/connect). Their shared edge is the Bezier curve x = 0,
+// y = -2.2 + 2v, z = 0.9 v (1 - v); each side's chords lie below it, differently without the
+// connection, leaving a crack in the plane x = 0. A million oblique rays cross that plane just
+// below the curve (where a crack would be), from both sides: all hit.
+TEST(EmbreeScene, ConnectedFreeFormPatchesAreWatertightAtTheSeam) {
+    const std::string body = R"(
+declare shader color "s" () end declare
+material "lambert" "s" () end material
+object "pair" visible on shadow on trace on
+  basis "b3" bezier 3
+  basis "b1" bezier 1
+  group "g"
+    -2 -2.2 0  -1.3333 -2.2 0.3  -0.6667 -2.2 0.3  0 -2.2 0  0.6667 -2.2 0.3  1.3333 -2.2 0.3  2 -2.2 0
+    -2 -1.5333 0.3  -1.3333 -1.5333 0.6  -0.6667 -1.5333 0.6  0 -1.5333 0.3  0.6667 -1.5333 0.6  1.3333 -1.5333 0.6  2 -1.5333 0.3
+    -2 -0.8667 0.3  -1.3333 -0.8667 0.6  -0.6667 -0.8667 0.6  0 -0.8667 0.3  0.6667 -0.8667 0.6  1.3333 -0.8667 0.6  2 -0.8667 0.3
+    -2 -0.2 0  -1.3333 -0.2 0.3  -0.6667 -0.2 0.3  0 -0.2 0  0.6667 -0.2 0.3  1.3333 -0.2 0.3  2 -0.2 0
+    # the unit square of parameter space, for the trim curves
+    0 0 0  1 0 0  1 1 0  0 1 0
+    v 0 v 1 v 2 v 3 v 4 v 5 v 6 v 7 v 8 v 9 v 10 v 11 v 12 v 13
+    v 14 v 15 v 16 v 17 v 18 v 19 v 20 v 21 v 22 v 23 v 24 v 25 v 26 v 27
+    v 28 v 29 v 30 v 31
+    curve "bottom" "b1" 0. 1. 28 29
+    curve "right" "b1" 0. 1. 29 30
+    curve "top" "b1" 0. 1. 30 31
+    curve "left" "b1" 0. 1. 31 28
+    surface "west" "lambert" "b3" 0. 1. 0. 1.  "b3" 0. 1. 0. 1.
+      0 1 2 3  7 8 9 10  14 15 16 17  21 22 23 24
+      trim "bottom" 0. 1. "right" 0. 1. "top" 0. 1. "left" 0. 1.
+    surface "east" "lambert" "b3" 0. 1. 0. 1.  "b3" 0. 1. 0. 1.
+      3 4 5 6  10 11 12 13  17 18 19 20  24 25 26 27
+      trim "bottom" 0. 1. "right" 0. 1. "top" 0. 1. "left" 0. 1.
+    connect "west" "right" 0. 1. "east" "left" 1. 0.
+    approximate surface parametric 2 2 "west"
+    approximate surface parametric 5 5 "east"
+  end group
+end object
+)" "instance \"pair_i\" \"pair\" end instance\n";
+    Scene s(body, "\"pair_i\"");
+    ASSERT_TRUE(s.ok);
+    ASSERT_GT(s.es->triangle_count(), 0u);
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> v(0.02, 0.98), below(-0.08, 0.005);
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    size_t misses = 0;
+    constexpr size_t kRays = 1000000;
+    const double l = std::sqrt(2.0 * 2.0 + 4.0 * 4.0);
+    for (size_t r = 0; r < kRays; ++r) {
+        const double t = v(rng), y = -2.2 + 2 * t, z = 0.9 * t * (1 - t) + below(rng);
+        const double side = r % 2 ? 1 : -1;  // from the east or from the west
+        RTCRayHit rh = Scene::ray(2 * side, y, z + 4, -2 * side / l, 0, -4 / l, kMaskEye);
+        rtcIntersect1(s.es->scene(), &ctx, &rh);
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) ++misses;
+    }
+    EXPECT_EQ(misses, 0u) << "of " << kRays;
+}
+
+}  // namespace
+}  // namespace mirage

@@ -85,5 +85,42 @@ TEST(RefinedGeometry, DisplacementByAKnownTextureMovesTheHitPoint) {
     }
 }
 
+// A trimmed and holed B-spline patch (scenes/freeform_trimmed.mi): its lit area is the circle
+// of radius 1.5 less the unit square hole, pi 1.5^2 - 1 = 6.0686 of the image's 25 square units
+// (the regression camera: 5 x 5 units on z = 0); the surface's value is 0.05 + 0.5 = 0.55.
+TEST(RefinedGeometry, TrimmedAndHoledPatchCoversTheAnalyticArea) {
+    const std::string out = (scratch() / "freeform_trimmed.exr").string();
+    const RunResult r = run_mirage({kScenes + "freeform_trimmed.mi", "-o", out, "--threads", "2"});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    OIIO::ImageBuf img(out);
+    ASSERT_TRUE(img.read(0, 0, true, OIIO::TypeDesc::FLOAT)) << img.geterror();
+    double alpha = 0, red = 0;
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x) alpha += at(img, x, y, 3), red += at(img, x, y, 0);
+    const double area = 3.14159265358979 * 1.5 * 1.5 - 1;
+    EXPECT_NEAR(alpha / 4096, area / 25, 0.002);
+    EXPECT_NEAR(red / 4096, 0.55 * area / 25, 0.0012);
+    EXPECT_EQ(at(img, 32, 32, 3), 0) << "the hole";
+    EXPECT_NEAR(at(img, 32 + 13, 32, 0), 0.55, 5e-4);  // x = 1 on the ring (a half-float file)
+    EXPECT_EQ(at(img, 32 + 22, 32, 3), 0) << "outside the trim circle";  // x = 1.7
+}
+
+// scenes/freeform_patches.mi: the NURBS half cylinder's ridge (x = 1.4, z = 0.8, seen at depth
+// 4.2: raster x = 32 + 64 * 1.4 / 4.2 = 53.3) faces the light: 0.05 + 0.5 n_z with n_z > 0.999
+// over the pixel; the Bezier dome's top likewise; the connected pair's seam (x = 0) shows no
+// background anywhere along it.
+TEST(RefinedGeometry, FreeFormPatchesShadeByTheirExactNormalsAndTheSeamIsClosed) {
+    const std::string out = (scratch() / "freeform_patches.exr").string();
+    const RunResult r = run_mirage({kScenes + "freeform_patches.mi", "-o", out, "--threads", "2"});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
+    OIIO::ImageBuf img(out);
+    ASSERT_TRUE(img.read(0, 0, true, OIIO::TypeDesc::FLOAT)) << img.geterror();
+    for (int y : {42, 50, 58}) EXPECT_NEAR(at(img, 53, y, 0), 0.55, 0.001) << "ridge row " << y;
+    // Rows across the pair (y from -2 to -0.4): both pixels beside x = 0 fully covered.
+    for (int y = 8; y <= 26; ++y)
+        for (int x : {31, 32}) EXPECT_EQ(at(img, x, y, 3), 1) << "seam pixel " << x << ", " << y;
+}
+
 }  // namespace
 }  // namespace mirage::test

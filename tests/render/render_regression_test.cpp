@@ -116,6 +116,9 @@ const std::vector<std::string> kRegressionScenes = {
     "mi1_phong",             // the mi1 dialect (frame / view, camera space)
     "features_cornell",      // unified sampling, Mitchell filter, object light, shadow segments, camera fog
     "textured_plane",        // an 8-bit PNG and an inline 16-bit texture through mib_texture_lookup(2)
+    "freeform_patches",      // a Bezier dome, a NURBS half cylinder, two patches joined by connect
+    "freeform_trimmed",      // a B-spline patch trimmed by a NURBS circle, with a square hole
+    "subdiv_cube",           // a ccmesh cube refined by OpenSubdiv (limit surface and normals)
 };
 
 INSTANTIATE_TEST_SUITE_P(Scenes, RenderRegression, ::testing::ValuesIn(kRegressionScenes),
