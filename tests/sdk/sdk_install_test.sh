@@ -9,7 +9,10 @@
 #   4. the same example built with its CMakeLists.txt (find_package(mirage) +
 #      mirage_add_shader_library), installed into the moved prefix, rendered with no flags;
 #   5. both pictures must be the scene's constant colour (0.25, 0.5, 0.75, 1) in every pixel
-#      (oiiotool --stats: the minimum and the maximum of every channel);
+#      (oiiotool --stats: the minimum and the maximum of every channel); the moved mirage reads
+#      its own OpenColorIO config; the moved tools work: mirage-shaderinfo lists base.so,
+#      mirage-shadertest renders mib_illum_lambert, and the C test-kit program
+#      (testkit/tests/testkit_c_test.c) builds with pkg-config and passes;
 #   6. every other example of sdk/examples, from the moved prefix's share/mirage/examples/sdk:
 #      all of them built in one CMake project (each folder's CMakeLists.txt, added with
 #      add_subdirectory, so find_package(mirage) runs in each), and each with its own Makefile
@@ -178,6 +181,30 @@ colour_line=$(OCIO= "$prefix/bin/mirage" "$work/scene/scene.mi" -o "$work/colour
   || fail "no colour line in the render summary"
 [[ $colour_line == *"$prefix/share/mirage/ocio/config.ocio, mirage's own)"* ]] \
   || fail "the moved mirage does not read its own config: $colour_line"
+
+step "the moved tools: mirage-shaderinfo, mirage-shadertest and the C test kit"
+for f in bin/mirage-shaderinfo bin/mirage-shadertest include/mirage/mirage_testkit.h lib/pkgconfig/mirage-testkit.pc \
+         share/mirage/testkit/rig.mi share/mirage/testkit/stage.mi; do
+  [[ -e $prefix/$f ]] || fail "the installation has no $f"
+done
+compgen -G "$prefix/lib/libmirage_testkit.so*" >/dev/null || fail "the installation has no lib/libmirage_testkit.so"
+# base.mi declares shaders base.so does not implement (the geometry shaders): exit 1, and the
+# implemented ones listed as found.
+set +e
+"$prefix/bin/mirage-shaderinfo" --json "$prefix/lib/mirage/shaders/base.so" >"$work/shaderinfo.json" 2>"$work/shaderinfo.err"
+info_rc=$?
+set -e
+[[ $info_rc == 1 ]] || { cat "$work/shaderinfo.err"; fail "mirage-shaderinfo on the moved base.so exited $info_rc, not 1"; }
+grep -q '"mib_illum_lambert"' "$work/shaderinfo.json" || fail "mirage-shaderinfo does not list mib_illum_lambert"
+"$prefix/bin/mirage-shadertest" mib_illum_lambert --resolution 32 24 --threads 2 -o "$work/shadertest.exr" \
+  >"$work/shadertest.log" 2>&1 || { cat "$work/shadertest.log"; fail "mirage-shadertest failed in the moved prefix"; }
+[[ -s $work/shadertest.exr ]] || fail "mirage-shadertest wrote no picture"
+# shellcheck disable=SC2046
+"$cc" -std=c99 $(PKG_CONFIG_PATH=$prefix/lib/pkgconfig "$pkg_config" --cflags mirage-testkit) \
+  "$source_dir/testkit/tests/testkit_c_test.c" -o "$work/testkit_c_test" \
+  $(PKG_CONFIG_PATH=$prefix/lib/pkgconfig "$pkg_config" --libs mirage-testkit) -lm >"$work/testkit-build.log" 2>&1 \
+  || { cat "$work/testkit-build.log"; fail "building the C test-kit program with pkg-config failed"; }
+"$work/testkit_c_test" >"$work/testkit-run.log" 2>&1 || { cat "$work/testkit-run.log"; fail "the C test-kit program failed"; }
 
 # Steps 6 and 7: the other examples (a file of its own: the list and each picture's numbers).
 source "$script_dir/sdk_examples.sh"
