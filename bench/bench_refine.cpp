@@ -1,9 +1,12 @@
-// bench_refine [--grid N] [--levels A B] [--runs R] [FILE.mi ...]
+// bench_refine [--grid N] [--levels A B] [--nurbs N] [--runs R] [FILE.mi ...]
 //
 // Tessellation throughput and memory of engine/refine, printed, never asserted:
 //   - a generated dense subdivision mesh: an N x N quad torus (bumpy, closed, no boundary) as a
 //     ccmesh, refined at each level from A to B (OpenSubdiv uniform refinement + limit
 //     evaluation, RefinedMesh output);
+//   - a generated large NURBS model (--nurbs N, default 64, 0 = none): one rational bicubic
+//     B-spline surface of N x N knot spans (a rippled sheet, every weight 1 or 0.8), under
+//     `approximate surface parametric 4 4` (12 x 12 cells per span: 288 N^2 triangles);
 //   - any scene files given: every placed object of their first render job refined as a render
 //     job does (refine_scene: subdivision surfaces, free-form surfaces when supported).
 // For each: triangles made, the best wall time of R runs, millions of triangles per second, the
@@ -61,6 +64,33 @@ std::string torus_scene(int n, int level) {
     s << "camera \"cam\" resolution 512 512 end camera\ninstance \"cam_i\" \"cam\" end instance\n"
          "instance \"torus_i\" \"torus\" end instance\n"
          "instgroup \"root\" \"cam_i\" \"torus_i\" end instgroup\noptions \"opt\" end options\n"
+         "render \"root\" \"cam_i\" \"opt\"\n";
+    return s.str();
+}
+
+// One rational bicubic B-spline surface of n x n spans (n + 3 control points a side).
+std::string nurbs_scene(int n) {
+    std::ostringstream s;
+    const int c = n + 3;
+    s << "object \"sheet\" visible on\n basis \"bs3\" rational bspline 3\n group\n";
+    for (int j = 0; j < c; ++j)
+        for (int i = 0; i < c; ++i)
+            s << double(i) / n << ' ' << double(j) / n << ' ' << 0.05 * std::sin(0.7 * i) * std::cos(0.9 * j) << '\n';
+    for (int k = 0; k < c * c; ++k) s << "v " << k << ' ';
+    auto knots = [&] {
+        std::ostringstream k;
+        k << "0. 0. 0. 0. ";
+        for (int i = 1; i < n; ++i) k << i << ". ";
+        k << n << ". " << n << ". " << n << ". " << n << ". ";
+        return k.str();
+    };
+    s << "\n  surface \"s\" \"m\" \"bs3\" 0. " << n << ". " << knots() << " \"bs3\" 0. " << n << ". " << knots() << '\n';
+    for (int k = 0; k < c * c; ++k) s << ' ' << k << ((k * 7) % 5 == 0 ? " w 0.8" : "");
+    s << "\n  approximate surface parametric 4 4 \"s\"\n end group\nend object\n";
+    s << "declare shader color \"bench_s\" () end declare\nmaterial \"m\" \"bench_s\" () end material\n"
+         "camera \"cam\" resolution 512 512 end camera\ninstance \"cam_i\" \"cam\" end instance\n"
+         "instance \"sheet_i\" \"sheet\" end instance\n"
+         "instgroup \"root\" \"cam_i\" \"sheet_i\" end instgroup\noptions \"opt\" end options\n"
          "render \"root\" \"cam_i\" \"opt\"\n";
     return s.str();
 }
@@ -143,20 +173,21 @@ void measure(const std::string& name, Job& job, int runs) {
 }  // namespace mirage
 
 int main(int argc, char** argv) {
-    int grid = 128, level_min = 1, level_max = 4, runs = 3;
+    int grid = 128, level_min = 1, level_max = 4, runs = 3, nurbs = 64;
     std::vector<std::string> files;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--grid" && i + 1 < argc) grid = std::atoi(argv[++i]);
         else if (a == "--levels" && i + 2 < argc) level_min = std::atoi(argv[++i]), level_max = std::atoi(argv[++i]);
         else if (a == "--runs" && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
+        else if (a == "--nurbs" && i + 1 < argc) nurbs = std::atoi(argv[++i]);
         else if (a == "--help" || a.starts_with("-")) {
-            std::fprintf(stderr, "usage: %s [--grid N] [--levels A B] [--runs R] [FILE.mi ...]\n", argv[0]);
+            std::fprintf(stderr, "usage: %s [--grid N] [--levels A B] [--nurbs N] [--runs R] [FILE.mi ...]\n", argv[0]);
             return a == "--help" ? 0 : 2;
         } else files.push_back(a);
     }
-    if (grid < 3 || grid > 2048 || level_min < 0 || level_max > 8 || level_min > level_max) {
-        std::fprintf(stderr, "bench_refine: --grid 3..2048, --levels within 0..8\n");
+    if (grid < 3 || grid > 2048 || level_min < 0 || level_max > 8 || level_min > level_max || nurbs < 0 || nurbs > 1024) {
+        std::fprintf(stderr, "bench_refine: --grid 3..2048, --levels within 0..8, --nurbs 0..1024\n");
         return 2;
     }
     for (int level = level_min; level <= level_max; ++level) {
@@ -164,6 +195,12 @@ int main(int argc, char** argv) {
         mirage::Job job("torus.mi", &text);
         if (!job.ok) return 1;
         mirage::measure("torus" + std::to_string(grid) + "_level" + std::to_string(level), job, runs);
+    }
+    if (nurbs > 0) {
+        const std::string text = mirage::nurbs_scene(nurbs);
+        mirage::Job job("nurbs.mi", &text);
+        if (!job.ok) return 1;
+        mirage::measure("nurbs" + std::to_string(nurbs), job, runs);
     }
     for (const std::string& f : files) {
         mirage::Job job(f, nullptr);

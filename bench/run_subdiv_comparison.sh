@@ -23,7 +23,7 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/mirage-subdiv.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 
 best() {  # best wall seconds of ROUNDS runs of "$@"
-  local best=1e9 t
+  local best=1000000 t
   for ((r = 0; r < ROUNDS; ++r)); do
     local start=$(date +%s.%N)
     "$@" >/dev/null 2>&1
