@@ -288,21 +288,7 @@ void TensorEvaluator::eval_in(size_t su, size_t sv, double u, double v, double* 
             Sv[k] += dwv[j] * row[k];
         }
     }
-    if (!rational_) {
-        for (int k = 0; k < dims_; ++k) {
-            p[k] = S[k];
-            if (du) du[k] = Su[k];
-            if (dv) dv[k] = Sv[k];
-        }
-        return;
-    }
-    const double W = S[dims_];
-    const double inv = W != 0 ? 1 / W : 0;
-    for (int k = 0; k < dims_; ++k) {
-        p[k] = S[k] * inv;
-        if (du) du[k] = (Su[k] - p[k] * Su[dims_]) * inv;
-        if (dv) dv[k] = (Sv[k] - p[k] * Sv[dims_]) * inv;
-    }
+    from_homogeneous(S, Su, Sv, dims_, rational_, p, du, dv);
 }
 
 }  // namespace mirage

@@ -85,4 +85,26 @@ private:
     std::vector<double> cp_;  // (dims + 1) per point when rational, else dims
 };
 
+// A surface point and its first derivatives from the weighted sums of its control points: S
+// (and dS/du, dS/dv) hold `dims` coordinates, then the weight when `rational` (the quotient
+// rule: p = S / W, dp = (dS - p dW) / W). du and dv may be null.
+inline void from_homogeneous(const double* S, const double* Su, const double* Sv, int dims, bool rational, double* p,
+                             double* du, double* dv) {
+    if (!rational) {
+        for (int k = 0; k < dims; ++k) {
+            p[k] = S[k];
+            if (du) du[k] = Su[k];
+            if (dv) dv[k] = Sv[k];
+        }
+        return;
+    }
+    const double W = S[dims];
+    const double inv = W != 0 ? 1 / W : 0;
+    for (int k = 0; k < dims; ++k) {
+        p[k] = S[k] * inv;
+        if (du) du[k] = (Su[k] - p[k] * Su[dims]) * inv;
+        if (dv) dv[k] = (Sv[k] - p[k] * Sv[dims]) * inv;
+    }
+}
+
 }  // namespace mirage

@@ -1,5 +1,7 @@
 #include "engine/refine/bspline_patch.h"
 
+#include "engine/refine/basis_eval.h"
+
 #include <opensubdiv/far/patchMap.h>
 #include <opensubdiv/far/patchTable.h>
 #include <opensubdiv/far/patchTableFactory.h>
@@ -151,21 +153,7 @@ void BicubicPatches::eval_in(size_t su, size_t sv, double u, double v, double* p
             const double c = G[q * h_ + k];
             S[k] += w[q] * c, Su[k] += ws[q] * c / hu, Sv[k] += wt[q] * c / hv;
         }
-    if (!rational_) {
-        for (int k = 0; k < dims_; ++k) {
-            p[k] = S[k];
-            if (du) du[k] = Su[k];
-            if (dv) dv[k] = Sv[k];
-        }
-        return;
-    }
-    const double W = S[dims_];
-    const double inv = W != 0 ? 1 / W : 0;
-    for (int k = 0; k < dims_; ++k) {
-        p[k] = S[k] * inv;
-        if (du) du[k] = (Su[k] - p[k] * Su[dims_]) * inv;
-        if (dv) dv[k] = (Sv[k] - p[k] * Sv[dims_]) * inv;
-    }
+    from_homogeneous(S, Su, Sv, dims_, rational_, p, du, dv);
 }
 
 }  // namespace mirage
