@@ -51,7 +51,8 @@ uint64_t replay_chunk(RTCScene scene, const RayRecord* begin, const RayRecord* e
         const bool packet = mode == ReplayMode::as_issued && r->packet != 0;
         if (packet && r->packet == RayRecord::kPacketLane) continue;
         if (packet) {
-            // An eye packet, as Tracer::intersect_eye_packet makes it (unused lanes repeat lane 0).
+            // A packet as the renderer makes it (unused lanes repeat lane 0): eye rays from
+            // Tracer::intersect_eye_packet, shadow rays from ShadowPrefetch::trace.
             const int n = int(std::min<ptrdiff_t>(r->packet, stream_end - r));
             alignas(64) RTCRayHit16 p;
             alignas(64) int valid[16];
@@ -63,8 +64,13 @@ uint64_t replay_chunk(RTCScene scene, const RayRecord* begin, const RayRecord* e
             RTCIntersectContext pctx;
             rtcInitIntersectContext(&pctx);
             pctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-            rtcIntersect16(valid, scene, &pctx, &p);
-            for (int i = 0; i < n; ++i) hits += p.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID ? 1 : 0;
+            if (r->occluded) {
+                rtcOccluded16(valid, scene, &pctx, &p.ray);
+                for (int i = 0; i < n; ++i) hits += p.ray.tfar[i] < 0 ? 1 : 0;
+            } else {
+                rtcIntersect16(valid, scene, &pctx, &p);
+                for (int i = 0; i < n; ++i) hits += p.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID ? 1 : 0;
+            }
             r += n - 1;
             if (r >= end) break;
             continue;

@@ -50,7 +50,8 @@ ReadResult read_scene(const std::string& path, const std::vector<std::string>& i
 
 RunResult run_mirage(const std::vector<std::string>& args, const std::string& working_dir) {
     std::string cmd = working_dir.empty() ? std::string() : "cd '" + working_dir + "' && ";
-    cmd += "timeout 20 '" MIRAGE_BINARY "'";
+    // SIGTERM after 20 s (mirage stops cleanly), SIGKILL 5 s later if it is stuck inside a call.
+    cmd += "timeout -k 5 20 '" MIRAGE_BINARY "'";
     for (const auto& a : args) cmd += " '" + a + "'";
     cmd += " 2>&1";
     RunResult r;
@@ -62,7 +63,7 @@ RunResult run_mirage(const std::vector<std::string>& args, const std::string& wo
     int status = pclose(p);
     if (WIFEXITED(status)) {
         r.exit_code = WEXITSTATUS(status);
-        if (r.exit_code == 124) r.exit_code = -1;  // timeout(1): a hang
+        if (r.exit_code == 124 || r.exit_code == 137) r.exit_code = -1;  // timeout(1): a hang
     }
     return r;
 }

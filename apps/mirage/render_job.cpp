@@ -145,6 +145,11 @@ void print_summary(const FrameImage& image, const Renderer& renderer, const Embr
                   (unsigned long long)st.transparent_rays, (unsigned long long)st.probe_rays,
                   rays / std::max(st.seconds, 1e-9) / 1e6);
     out += line;
+    if (st.shadow_prefetched > 0) {
+        std::snprintf(line, sizeof line, "mirage:   shadows   %llu traced ahead in packets, %llu of them used\n",
+                      (unsigned long long)st.shadow_prefetched, (unsigned long long)st.shadow_prefetch_used);
+        out += line;
+    }
     std::snprintf(line, sizeof line, "mirage:   geometry  %zu triangles in %zu instance(s)\n",
                   size_t(scene.triangle_count()), size_t(scene.instance_count()));
     out += line;

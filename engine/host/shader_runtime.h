@@ -22,6 +22,7 @@
 //   parameter-value       warning  a value of the wrong kind was left zero
 #pragma once
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -69,6 +70,21 @@ struct LightInstance {
     std::vector<miVector> object_triangles;
     std::vector<float> object_area_sum;
 };
+
+// From the point p toward the light point `at`: the unit direction (0, 0, 1 when they coincide)
+// and the distance. mi_sample_light's arithmetic, shared with the renderer's shadow prefetch
+// (engine/render/shadow_prefetch.h), whose rays must have the same bits as the ones the light
+// shader asks for.
+inline void toward_light_point(const miVector& p, const miVector& at, miVector& unit, float& distance) {
+    const float dx = at.x - p.x, dy = at.y - p.y, dz = at.z - p.z;
+    distance = std::sqrt(dx * dx + dy * dy + dz * dz);
+    if (distance > 0) {
+        const float inv = 1.0f / distance;
+        unit = {dx * inv, dy * inv, dz * inv};
+    } else {
+        unit = {0, 0, 1};
+    }
+}
 
 // A material's shader slots (first function of each list; null when empty).
 struct MaterialShaders {

@@ -25,16 +25,16 @@ void* Arena::allocate(size_t bytes, size_t align) {
             const size_t start = (used_ + align - 1) & ~(align - 1);
             if (start + bytes <= c.size) {
                 used_ = start + bytes;
-                return c.data.get() + start;
+                return reinterpret_cast<std::byte*>(c.lines.get()) + start;
             }
             // Does not fit: go on with the next chunk (kept from earlier use, or new).
             ++chunk_;
             used_ = 0;
             continue;
         }
-        // operator new[] aligns to 16 (x86-64); larger alignments are not needed by the host.
-        const size_t size = std::max(kChunkBytes, bytes + align);
-        chunks_.push_back({std::make_unique<std::byte[]>(size), size});
+        // Chunks start on a cache line; larger alignments are not needed by the host.
+        const size_t lines = (std::max(kChunkBytes, bytes + align) + sizeof(Line) - 1) / sizeof(Line);
+        chunks_.push_back({std::make_unique<Line[]>(lines), lines * sizeof(Line)});
     }
 }
 

@@ -42,9 +42,14 @@ public:
 
 private:
     static constexpr size_t kChunkBytes = 64 * 1024;
+    // Chunks are whole cache lines: another thread's data never shares a line with the start
+    // of a chunk, which every eye sample reuses.
+    struct alignas(64) Line {
+        std::byte bytes[64];
+    };
     struct Chunk {
-        std::unique_ptr<std::byte[]> data;
-        size_t size = 0;
+        std::unique_ptr<Line[]> lines;
+        size_t size = 0;  // bytes
     };
     std::vector<Chunk> chunks_;
     size_t chunk_ = 0, used_ = 0;

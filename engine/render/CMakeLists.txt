@@ -8,6 +8,7 @@ add_library(mirage_render STATIC
   pixel_filter.cpp
   pixel_sampler.cpp
   renderer.cpp
+  shadow_prefetch.cpp
   tracer.cpp
 )
 add_library(mirage::render ALIAS mirage_render)

@@ -477,6 +477,22 @@ std::vector<miTag> EmbreeScene::materials() const {
     return tags;
 }
 
+// The geometric normal from Embree's Ng, cross(p1 - p0, p2 - p0): in object space for an
+// instanced hit (then taken to world space like a normal), in world space for a flattened one
+// (negated where the placement mirrors).
+static V3 world_ng(const RTCRayHit& rh, bool instanced, float ng_sign, const float* normal_m) {
+    V3 ng{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
+    if (instanced) ng = mul(ng, normal_m);
+    else if (ng_sign < 0) ng = {-ng.x, -ng.y, -ng.z};
+    return ng;
+}
+
+miVector EmbreeScene::geometric_normal(const RTCRayHit& rh) const {
+    const bool instanced = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID;
+    const Impl::TopEntry& top = impl_->top_entries[instanced ? rh.hit.instID[0] : rh.hit.geomID];
+    return to_mi(world_ng(rh, instanced, top.ng_sign, impl_->instances[top.instance].normal_m));
+}
+
 void EmbreeScene::fill_state(const RTCRayHit& rh, miState& state, HitStorage& storage, HitFacts* facts) const {
     // An instance hit names the Embree instance (instID) and the object's geometry; a flattened
     // hit names the top-level geometry.
@@ -488,10 +504,9 @@ void EmbreeScene::fill_state(const RTCRayHit& rh, miState& state, HitStorage& st
     const uint32_t prim = rh.hit.primID;
     const float u = rh.hit.u, v = rh.hit.v, w = 1 - u - v;
 
-    const V3 org{rh.ray.org_x, rh.ray.org_y, rh.ray.org_z};
     V3 dir{rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z};
     const float t = rh.ray.tfar;
-    state.point = {org.x + t * dir.x, org.y + t * dir.y, org.z + t * dir.z};
+    state.point = hit_point(rh);
     const float dir_len = std::sqrt(dot(dir, dir));
     state.dist = double(t) * dir_len;
     if (dir_len > 0) {
@@ -524,11 +539,7 @@ void EmbreeScene::fill_state(const RTCRayHit& rh, miState& state, HitStorage& st
         return V3{r[0], r[1], r[2]};
     };
 
-    // The geometric normal from Embree's Ng, cross(p1 - p0, p2 - p0): in object space for an
-    // instanced hit (then taken to world space like a normal), in world space for a flattened one.
-    V3 ng{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
-    if (instanced) ng = mul(ng, inst.normal_m);
-    else if (top.ng_sign < 0) ng = {-ng.x, -ng.y, -ng.z};
+    V3 ng = world_ng(rh, instanced, top.ng_sign, inst.normal_m);
     if (!normalize(ng)) ng = {0, 0, 1};
     V3 n = ng;
     bool have_n = false;

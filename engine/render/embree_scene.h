@@ -37,8 +37,9 @@ enum RayMask : unsigned {
 };
 
 // Per-hit storage the state's pointers (tex_list, bump lists, derivs) point into. One per
-// state that is filled; owned by the caller (renderer), reused.
-struct HitStorage {
+// state that is filled; owned by the caller (renderer), reused. Whole cache lines: each
+// render thread writes its own at every hit.
+struct alignas(64) HitStorage {
     miVector tex[MAX_TEX];
     miVector bump_x[MAX_TEX], bump_y[MAX_TEX];
     miVector derivs[NO_DERIVS];
@@ -51,6 +52,13 @@ struct EmbreeBuildPolicy {
     // (the object's own scene is then not built). Objects placed more than once are instanced.
     bool flatten_single_placements = true;
 };
+
+// The hit point fill_state gives state->point: org + t dir, in this order (the shadow prefetch
+// computes the same point for its rays and must get the same bits).
+inline miVector hit_point(const RTCRayHit& rh) {
+    const float t = rh.ray.tfar;
+    return {rh.ray.org_x + t * rh.ray.dir_x, rh.ray.org_y + t * rh.ray.dir_y, rh.ray.org_z + t * rh.ray.dir_z};
+}
 
 class EmbreeScene {
 public:
@@ -82,6 +90,9 @@ public:
         bool derivs = false, derivs2 = false;
     };
     void fill_state(const RTCRayHit& rayhit, miState& state, HitStorage& storage, HitFacts* facts) const;
+    // The world-space geometric normal of a hit, unnormalized and not yet turned toward the ray
+    // (fill_state's normal_geom before those two steps).
+    miVector geometric_normal(const RTCRayHit& rayhit) const;
 
     size_t triangle_count() const;   // unique triangles (not instanced copies)
     size_t instance_count() const;

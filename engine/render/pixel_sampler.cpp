@@ -158,8 +158,11 @@ void PixelSampler::trace_ahead(Worker& w, int x, int y) {
             camera_.primary_ray(float(px) + r.dx, float(y) + r.dy, r.org, r.dir);
         }
     }
+    const bool prefetch = tracer_.shadow_prefetch_active();
+    if (prefetch) w.shadows.resize(w.primaries.size() * ShadowPrefetch::kMaxLights);
     for (size_t b = 0; b < w.primaries.size(); b += 16)
-        tracer_.intersect_eye_packet(w, w.primaries.data() + b, int(std::min<size_t>(16, w.primaries.size() - b)));
+        tracer_.intersect_eye_packet(w, w.primaries.data() + b, int(std::min<size_t>(16, w.primaries.size() - b)),
+                                     prefetch ? w.shadows.data() + b * ShadowPrefetch::kMaxLights : nullptr);
     w.primary_x0 = x0;
     w.primary_y = y;
     w.primary_pixels = x1 - x0;
@@ -204,7 +207,10 @@ void PixelSampler::take_samples(Worker& w, int x, int y, int first, int count) {
             runtime_.call(lens, &c, &s, miSHADER_LENS);
             first_hit = s.child;
         } else if (pre) {
+            if (tracer_.shadow_prefetch_active())
+                w.sample_shadows = w.shadows.data() + size_t(pre - w.primaries.data()) * ShadowPrefetch::kMaxLights;
             tracer_.trace_primary_hit(&c, &s, pre->hit);
+            w.sample_shadows = nullptr;
         } else {
             tracer_.trace_primary(&c, &s);
         }

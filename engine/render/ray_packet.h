@@ -1,6 +1,7 @@
 // Lanes of a 16-ray Embree packet (RTCRayHit16), set and read the way the tracer sets and reads
 // its single rays (tracer.cpp): time 0, id 0, flags 0, no hit yet. Used by the tracer's eye
-// packets, the bench's replay and the tests that compare packets with single rays.
+// packets, the shadow prefetch (occlusion through the packet's ray part), the bench's replay and
+// the tests that compare packets with single rays.
 #pragma once
 #include <embree3/rtcore.h>
 

@@ -7,6 +7,8 @@
 #include <memory>
 #include <vector>
 
+#include <oneapi/tbb/cache_aligned_allocator.h>
+
 #include "engine/host/thread_context.h"
 #include "engine/render/embree_scene.h"
 #include "engine/render/framebuffers.h"
@@ -17,6 +19,9 @@ namespace mirage {
 struct RenderStats {
     uint64_t eye_rays = 0, reflection_rays = 0, refraction_rays = 0, transparent_rays = 0,
              shadow_rays = 0, probe_rays = 0, environment_calls = 0, samples = 0;
+    // Shadow rays traced ahead in packets (shadow_prefetch.h), and how many of them a shader's
+    // shadow query used (the rest were extra Embree queries; shadow_rays counts the queries).
+    uint64_t shadow_prefetched = 0, shadow_prefetch_used = 0;
     double seconds = 0;
 
     void add(const RenderStats& o) {
@@ -28,6 +33,8 @@ struct RenderStats {
         probe_rays += o.probe_rays;
         environment_calls += o.environment_calls;
         samples += o.samples;
+        shadow_prefetched += o.shadow_prefetched;
+        shadow_prefetch_used += o.shadow_prefetch_used;
     }
     uint64_t rays() const {
         return eye_rays + reflection_rays + refraction_rays + transparent_rays + shadow_rays + probe_rays;
@@ -39,8 +46,9 @@ struct RayRecord {
     float org[3], dir[3];
     float tnear, tfar;
     unsigned mask;
-    uint8_t occluded;    // 1: rtcOccluded1, 0: rtcIntersect1 (or a lane of rtcIntersect16)
-    uint8_t packet = 0;  // 0: a single query; n > 0: the first of n lanes of one rtcIntersect16;
+    uint8_t occluded;    // 1: rtcOccluded1 (or a lane of rtcOccluded16), 0: rtcIntersect1 (or
+                         // a lane of rtcIntersect16)
+    uint8_t packet = 0;  // 0: a single query; n > 0: the first of n lanes of one 16-ray packet;
                          // kPacketLane: a later lane of it
     static constexpr uint8_t kPacketLane = 255;
 };
@@ -51,6 +59,14 @@ struct PrimaryRay {
     float dx, dy;
     miVector org, dir;
     RTCRayHit hit;
+};
+
+// A shadow query traced ahead for a first hit (shadow_prefetch.h): the light, the exact ray
+// (origin, direction toward the light, tnear, tfar) and Embree's answer.
+struct PrefetchedShadow {
+    miTag light = 0;  // 0: an empty entry
+    bool blocked = false;
+    float ray[8] = {};  // from.xyz, to_light.xyz, tnear, tfar
 };
 
 // One eye sample of a pixel: its position in the pixel, its colour and what its first hit was.
@@ -72,19 +88,28 @@ struct FilterSum {
 };
 
 // A render thread's data: the host context, the hit storage of each state depth, counters.
-struct Worker {
+// Cache-line aligned (and so padded): two threads' Workers never share a line, which made a
+// thread's every shader call (ctx.current) stall the other's reads of its last fields.
+struct alignas(64) Worker {
     ThreadContext ctx;
     std::vector<std::unique_ptr<HitStorage>> storage;  // one per state the thread fills
     size_t next_storage = 0;
     RenderStats stats;
     std::vector<RayRecord>* rays = nullptr;  // when recording (RenderSettings::record_rays)
-    std::vector<EyeSample> samples;  // the pixel being sampled (reused: no allocation when warm)
-    std::vector<FilterSum> sums;     // the tile being filtered
+    // Per-thread buffers written at every sample, on cache lines of their own.
+    template <class T>
+    using Buffer = std::vector<T, tbb::cache_aligned_allocator<T>>;
+    Buffer<EyeSample> samples;  // the pixel being sampled (reused: no allocation when warm)
+    Buffer<FilterSum> sums;     // the tile being filtered
     std::unique_ptr<FramebufferPixels> framebuffers;  // user frame buffers (mi_fb_put), if the job has any
     // The first samples of a run of pixels of row primary_y from primary_x0, primary_per_pixel
     // per pixel, traced ahead in packets (pixel_sampler.cpp).
-    std::vector<PrimaryRay> primaries;
+    Buffer<PrimaryRay> primaries;
     int primary_x0 = 0, primary_y = -1, primary_pixels = 0, primary_per_pixel = 0;
+    // Their prefetched shadow queries (ShadowPrefetch::kMaxLights per primary), and those of the
+    // sample being shaded (null: none).
+    Buffer<PrefetchedShadow> shadows;
+    const PrefetchedShadow* sample_shadows = nullptr;
     // --debug-pixel (RenderSettings::debug_trace): the pixel whose samples are traced.
     ShaderTrace* debug_trace = nullptr;
     int debug_x = -1, debug_y = -1;

@@ -92,6 +92,8 @@ TraceSettings trace_settings(const Options* o) {
             st.volumes = word(s.args[0]) != "off";
         }
     }
+    for (const Parameter& p : o->string_options)
+        if (p.name == "shadow prefetch") st.shadow_prefetch = word(p.value) != "off";
     return st;
 }
 
@@ -100,6 +102,8 @@ Tracer::Tracer(const ShaderRuntime& runtime, const EmbreeScene& scene, const Cam
     for (miTag t : scene_.materials())
         if (shadow_shader(t)) shadow_shaders_ = true;
     face_restricted_ = scene_.any_face_restriction();
+    prefetch_ = ShadowPrefetch(runtime_, settings_.shadow != ShadowMode::off && !shadow_shaders_ && !face_restricted_,
+                               settings_.shadow_prefetch);
 }
 
 const miFunction* Tracer::shadow_shader(miTag material) const {
@@ -170,7 +174,7 @@ bool Tracer::intersect(miState* s, unsigned mask, float tnear, float tfar) {
     return false;
 }
 
-void Tracer::intersect_eye_packet(Worker& w, PrimaryRay* rays, int n) {
+void Tracer::intersect_eye_packet(Worker& w, PrimaryRay* rays, int n, PrefetchedShadow* shadows) {
     alignas(64) RTCRayHit16 p;
     alignas(64) int valid[16];
     for (int i = 0; i < 16; ++i) {
@@ -191,6 +195,7 @@ void Tracer::intersect_eye_packet(Worker& w, PrimaryRay* rays, int n) {
     ictx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     rtcIntersect16(valid, scene_.scene(), &ictx, &p);
     for (int i = 0; i < n; ++i) rays[i].hit = packet_lane(p, i);
+    if (shadows && prefetch_.active()) prefetch_.trace(w, scene_, rays, n, shadows);
 }
 
 miBoolean Tracer::trace_primary_hit(miColor* result, miState* s, const RTCRayHit& rh) {
@@ -470,9 +475,17 @@ miBoolean Tracer::hook_shadow(void* p, miColor* result, miState* ls) {
     const float eps = ray_epsilon(from);
     const float tfar = finite_light(ls) ? float(ls->dist) - eps : kInfinity;
     if (!r.shadow_shaders_ && !r.face_restricted_) {
-        // Nothing but blockers: one occlusion query, and no shadow state unless a segment's
-        // volume needs one.
-        if (tfar > eps && r.occluded(w, from, to_light, eps, tfar)) {
+        // Nothing but blockers: one occlusion query (or its answer, traced ahead with the eye
+        // packet), and no shadow state unless a segment's volume needs one.
+        bool blocked = false;
+        if (const PrefetchedShadow* ahead =
+                w.sample_shadows ? ShadowPrefetch::find(w.sample_shadows, ls->light_instance, from, to_light, eps, tfar) : nullptr) {
+            blocked = ahead->blocked;
+            ++w.stats.shadow_prefetch_used;
+        } else {
+            blocked = tfar > eps && r.occluded(w, from, to_light, eps, tfar);
+        }
+        if (blocked) {
             *result = miColor{0, 0, 0, 0};
             return miFALSE;
         }

@@ -45,7 +45,8 @@
 //             then filters that. Each segment's volume shader is applied (type miRAY_SHADOW) to
 //             the light leaving it toward the point, the last one reaching the light.
 // When no material of the scene has a shadow shader (and no `face` flag restricts a side),
-// shadow rays are a single rtcOccluded1 query (the common case, and much cheaper).
+// shadow rays are a single rtcOccluded1 query (the common case, and much cheaper), and the
+// first hits' shadow rays are traced ahead in packets (shadow_prefetch.h).
 #pragma once
 #include <limits>
 
@@ -54,6 +55,7 @@
 #include "engine/render/camera_model.h"
 #include "engine/render/embree_scene.h"
 #include "engine/render/render_worker.h"
+#include "engine/render/shadow_prefetch.h"
 
 namespace mirage {
 
@@ -62,10 +64,12 @@ enum class ShadowMode : uint8_t { off, on, sort, segments };
 struct TraceSettings {
     ShadowMode shadow = ShadowMode::on;
     bool volumes = true;
+    bool shadow_prefetch = true;
 };
 
 // The options' `shadow off|on|sort|segments` (mi1 view: `shadow on|off`, `shadow sort on|off`,
-// `shadow segments on|off`; the last setting wins; default on) and `volume on|off` (default on).
+// `shadow segments on|off`; the last setting wins; default on), `volume on|off` (default on)
+// and the string option "shadow prefetch" on|off (default on; shadow_prefetch.h).
 TraceSettings trace_settings(const Options* options);
 
 class Tracer {
@@ -84,8 +88,11 @@ public:
     // Eye rays traced ahead: rays[0..n) (1 <= n <= 16; org and dir set) are intersected as one
     // coherent Embree packet over each ray's clip range, and each rays[i].hit holds the answer.
     // Embree traces coherent packets several times faster than single rays; shading still
-    // happens sample by sample (trace_primary_hit).
-    void intersect_eye_packet(Worker& w, PrimaryRay* rays, int n);
+    // happens sample by sample (trace_primary_hit). When the shadow prefetch is active, the
+    // hits' shadow rays are traced too, into shadows[i * ShadowPrefetch::kMaxLights ...]; the
+    // sampler points w.sample_shadows at a sample's entries while it is shaded.
+    void intersect_eye_packet(Worker& w, PrimaryRay* rays, int n, PrefetchedShadow* shadows);
+    bool shadow_prefetch_active() const { return prefetch_.active(); }
 
     // trace_primary for a ray whose first Embree answer is known (intersect_eye_packet).
     miBoolean trace_primary_hit(miColor* result, miState* s, const RTCRayHit& hit);
@@ -130,6 +137,7 @@ private:
     TraceSettings settings_;
     bool shadow_shaders_ = false;  // some material has a shadow shader
     bool face_restricted_ = false; // some placement culls a side
+    ShadowPrefetch prefetch_;
 };
 
 }  // namespace mirage

@@ -35,6 +35,7 @@ add_executable(render_picture_tests
   render_regression_test.cpp
   render_sampling_test.cpp
   render_shadow_modes_test.cpp
+  render_shadow_prefetch_test.cpp
   render_texture_test.cpp
   render_tracing_test.cpp
   ../test_support.cpp)

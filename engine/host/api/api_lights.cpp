@@ -129,10 +129,9 @@ miBoolean mi_sample_light(miColor* result, miVector* dir, miScalar* dot_nl, miSt
             const float t = (float(cv) + unit(seed ^ mix(uint32_t(k) * 2u + 2u))) / float(l->samples_v);
             origin = area_point(*l, std::min(s, 0.99999994f), std::min(t, 0.99999994f));
         }
-        const miVector d{origin.x - p.x, origin.y - p.y, origin.z - p.z};
-        const float len = std::sqrt(dot(d, d));
+        float len = 0;
+        toward_light_point(p, origin, to_light, len);
         distance = len;
-        to_light = len > 0 ? scale(d, 1.0f / len) : miVector{0, 0, 1};
     }
     const float nl = dot(state->normal, to_light);
     // Behind the surface (only at a surface hit: volume shaders sample lights from any side).
