@@ -57,6 +57,20 @@ void install_interrupt_handlers() {
     sigaction(SIGTERM, &sa, nullptr);
 }
 
+// `--samples N` alone means MIN = MAX = N, but CLI11 would take a scene file after it as MAX:
+// spell that case out as `--samples N N`. Arguments in order, without the program name.
+std::vector<std::string> spelled_out_samples(int argc, char** argv) {
+    auto integer = [](const std::string& t) {
+        size_t i = t[0] == '-' || t[0] == '+' ? 1 : 0;
+        return i < t.size() && t.find_first_not_of("0123456789", i) == std::string::npos;
+    };
+    std::vector<std::string> args(argv + 1, argv + argc);
+    for (size_t i = 0; i + 1 < args.size(); ++i)
+        if (args[i] == "--samples" && integer(args[i + 1]) && (i + 2 == args.size() || !integer(args[i + 2])))
+            args.insert(args.begin() + std::ptrdiff_t(i) + 2, args[i + 1]);
+    return args;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -155,6 +169,7 @@ int main(int argc, char** argv) {
                    "option \"samples quality\"): sample counts per pixel. Each in -5..1024, MIN <= MAX")
         ->type_name("MIN [MAX]")
         ->expected(1, 2)
+        ->allow_extra_args(false)  // a scene file after the values is not one more value
         ->check(CLI::Range(-5, 1024));
     app.add_option("--frame", frame,
                    "Render only the render jobs of frame N (mi1 `frame N`, mi3 camera `frame N`; 0 when the "
@@ -169,12 +184,14 @@ int main(int argc, char** argv) {
     app.add_option("--resolution", resolution, "Image size in pixels (overrides the camera's)")
         ->type_name("W H")
         ->expected(2)
+        ->allow_extra_args(false)  // a scene file after the values is not one more value
         ->check(CLI::Range(1, 65536));
     app.add_option("--region", region,
                    "Render only pixels x0 <= x < x1, y0 <= y < y1 (raster: origin at the lower left), e.g. "
                    "one tile of a farm render; the rest of the image stays empty. It must lie inside the image")
         ->type_name("X0 Y0 X1 Y1")
         ->expected(4)
+        ->allow_extra_args(false)  // a scene file after the values is not one more value
         ->check(CLI::Range(0, 65536));
     app.add_option("--debug-pixel", debug_pixel,
                    "Render only pixel X Y (raster: origin at the lower left), all its samples, on one thread, "
@@ -182,6 +199,7 @@ int main(int argc, char** argv) {
                    "result); no image is written")
         ->type_name("X Y")
         ->expected(2)
+        ->allow_extra_args(false)  // a scene file after the values is not one more value
         ->check(CLI::Range(0, 65536));
     app.add_option("-I,--include-dir", include_dirs, "Add a folder to the $include search path (repeatable)")
         ->type_name("DIR")
@@ -199,7 +217,9 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("files", files, "Scene files (.mi)")->type_name("FILE");
     try {
-        app.parse(argc, argv);
+        std::vector<std::string> args = spelled_out_samples(argc, argv);
+        std::reverse(args.begin(), args.end());  // CLI11 takes them last first
+        app.parse(args);
     } catch (const CLI::CallForHelp& e) {
         return app.exit(e);
     } catch (const CLI::CallForVersion& e) {

@@ -87,6 +87,28 @@ TEST(Command, SamplesMinMaxOverrideTheOptions) {
     EXPECT_EQ(at_most, 1);
 }
 
+// Options that take several numbers stop at the scene file after them, whatever comes before.
+TEST(Command, NumberListOptionsLeaveTheSceneFileAfterThem) {
+    const fs::path dir = fresh_dir("number_lists");
+    const std::string scene = kScenes + "lambert_adaptive.mi";
+    int at_most = 0;
+    RunResult r = run_in(dir, {"-o", "a.exr", "--samples", "1", scene});  // one number: MIN = MAX = 1
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(samples_per_pixel(r.output, &at_most), 4.0) << r.output;
+    EXPECT_EQ(at_most, 4);
+    r = run_in(dir, {"-v", "4", "-o", "a.exr", "--samples", "2", "2", scene});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(samples_per_pixel(r.output, &at_most), 16.0) << r.output;
+    for (const std::vector<std::string>& option :
+         {std::vector<std::string>{"--region", "0", "0", "8", "8"}, {"--resolution", "16", "16"}}) {
+        std::vector<std::string> args = {"-v", "4", "-o", "a.exr"};
+        args.insert(args.end(), option.begin(), option.end());
+        args.push_back(scene);
+        r = run_in(dir, args);
+        EXPECT_EQ(r.exit_code, 0) << option[0] << "\n" << r.output;
+    }
+}
+
 TEST(Command, SamplesUsageErrorsExit2) {
     const fs::path dir = fresh_dir("samples_usage");
     const std::string scene = kScenes + "lambert_infinite.mi";
