@@ -5,6 +5,7 @@
 #include <functional>
 #include <unordered_map>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include "engine/refine/approximation.h"
@@ -316,6 +317,16 @@ bool refine_surface(const Object& o, const Group& g, const Surface& s, const Ref
     TrimRegion region;
     auto point = [&](double pu, double pv, double* p) { e.eval(std::clamp(pu, umin, umax), std::clamp(pv, vmin, vmax), p, nullptr, nullptr); };
     if (!build_trim_region(o, g, s, view, point, region, diags)) return false;
+    // Loops that cross or touch have no clean inside for the grid's and the tree's cells (and
+    // delaunay cannot hold them as constraints): said, not left to a wrong-looking surface.
+    if (double cu = 0, cv = 0; !force_delaunay && trim_loops_cross(region, &cu, &cv)) {
+        char at[64];
+        std::snprintf(at, sizeof at, "(%.6g, %.6g)", cu, cv);
+        diags.warning(s.loc, "freeform-trim-crossing",
+                      "surface \"" + s.name + "\": its trim or hole loops cross or touch at " + at +
+                          "; the cells they cross there are kept or dropped whole (by the winding number at their "
+                          "centres), so the trimmed edge is only approximate near such points");
+    }
     using Style = ResolvedApproximation::Refinement;
     // The patch borders in each direction.
     std::vector<double> bounds_u, bounds_v;

@@ -963,7 +963,7 @@ end object
 )";
     Refined c(crossing);
     ASSERT_TRUE(c.ok);
-    EXPECT_EQ(c.ids, std::vector<std::string>{"freeform-delaunay"});
+    EXPECT_EQ(c.ids, (std::vector<std::string>{"freeform-trim-crossing", "freeform-delaunay"}));
     ASSERT_EQ(c.meshes.size(), 1u);
     EXPECT_GT(c.meshes[0].triangle_count(), 0u);
     // The same loops under the tree, with two special points in one tree cell (the tree places
@@ -976,9 +976,48 @@ end object
     with_special.replace(with_special.find("delaunay length 0.1 0 6"), 23, "tree length 0.5 0 1");
     Refined t(with_special);
     ASSERT_TRUE(t.ok);
-    EXPECT_EQ(t.ids, (std::vector<std::string>{"freeform-special", "freeform-delaunay"}));
+    EXPECT_EQ(t.ids, (std::vector<std::string>{"freeform-trim-crossing", "freeform-special", "freeform-delaunay"}));
     ASSERT_EQ(t.meshes.size(), 1u);
     EXPECT_GT(t.meshes[0].triangle_count(), 0u);
+}
+
+// Crossing trim loops are reported whatever the style; the surface is still tessellated.
+TEST(Freeform, CrossingTrimLoopsAreReportedInEveryStyle) {
+    const std::string crossing = R"(
+object "o" visible on
+  basis "b1" bezier 1
+  group
+    0 0 0  1 0 0  0 1 0  1 1 0
+    .1 .1 0  .6 .1 0  .6 .6 0  .1 .6 0  .4 .4 0  .9 .4 0  .9 .9 0  .4 .9 0
+    v 0 v 1 v 2 v 3 v 4 v 5 v 6 v 7 v 8 v 9 v 10 v 11
+    curve "a" "b1" 0. 1. 2. 3. 4. 4 5 6 7 4
+    curve "b" "b1" 0. 1. 2. 3. 4. 8 9 10 11 8
+    surface "s" "m" "b1" 0. 1. 0. 1.  "b1" 0. 1. 0. 1.  0 1 2 3
+      trim "a" 0. 4.
+      trim "b" 0. 4.
+    approximate surface @STYLE@ "s"
+  end group
+end object
+)";
+    for (const char* style : {"parametric 8 8", "grid length 0.1 0 6", "tree length 0.1 0 6", "delaunay length 0.1 0 6"}) {
+        SCOPED_TRACE(style);
+        std::string text = crossing;
+        text.replace(text.find("@STYLE@"), 7, style);
+        Refined r(text);
+        ASSERT_TRUE(r.ok);
+        ASSERT_FALSE(r.ids.empty());
+        EXPECT_EQ(r.ids[0], "freeform-trim-crossing");
+        ASSERT_EQ(r.meshes.size(), 1u);
+        EXPECT_GT(r.meshes[0].triangle_count(), 0u);
+    }
+    // The same loops apart: nothing to say.
+    std::string apart = crossing;
+    const std::string second = ".4 .4 0  .9 .4 0  .9 .9 0  .4 .9 0";
+    apart.replace(apart.find(second), second.size(), ".7 .7 0  .9 .7 0  .9 .9 0  .7 .9 0");
+    apart.replace(apart.find("@STYLE@"), 7, "tree length 0.1 0 6");
+    Refined r(apart);
+    ASSERT_TRUE(r.ok);
+    EXPECT_TRUE(r.ids.empty());
 }
 
 std::string scene(const std::string& name) {

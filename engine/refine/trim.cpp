@@ -788,4 +788,71 @@ void clip_cells(const std::vector<double>& point_uv, const std::vector<ClipCell>
     }
 }
 
+bool trim_loops_cross(const TrimRegion& region, double* u, double* v) {
+    struct Edge {
+        double ax, ay, bx, by;
+        uint32_t loop, index, count;  // count: the loop's edges
+        double lo() const { return std::min(ax, bx); }
+        double hi() const { return std::max(ax, bx); }
+    };
+    std::vector<Edge> edges;
+    for (size_t l = 0; l < region.loops.size(); ++l) {
+        const std::vector<double>& p = region.loops[l];
+        const size_t n = p.size() / 2;
+        for (size_t i = 0; i < n; ++i) {
+            const size_t j = (i + 1) % n;
+            edges.push_back({p[2 * i], p[2 * i + 1], p[2 * j], p[2 * j + 1], uint32_t(l), uint32_t(i), uint32_t(n)});
+        }
+    }
+    std::sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) { return a.lo() < b.lo(); });
+    auto orient = [](double ax, double ay, double bx, double by, double cx, double cy) {
+        const double d = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+        return d > 0 ? 1 : d < 0 ? -1 : 0;
+    };
+    auto on_segment = [](const Edge& e, double x, double y) {
+        return std::min(e.ax, e.bx) <= x && x <= std::max(e.ax, e.bx) && std::min(e.ay, e.by) <= y && y <= std::max(e.ay, e.by);
+    };
+    constexpr uint64_t kMaxPairs = uint64_t(1) << 26;  // a sweep over x; pathological loops stop here
+    uint64_t pairs = 0;
+    for (size_t i = 0; i < edges.size(); ++i) {
+        const Edge& e = edges[i];
+        for (size_t k = i + 1; k < edges.size() && edges[k].lo() <= e.hi(); ++k) {
+            if (++pairs > kMaxPairs) return false;
+            const Edge& f = edges[k];
+            if (std::max(e.ay, e.by) < std::min(f.ay, f.by) || std::max(f.ay, f.by) < std::min(e.ay, e.by)) continue;
+            if (e.loop == f.loop) {
+                const uint32_t d = e.index > f.index ? e.index - f.index : f.index - e.index;
+                if (d == 1 || d + 1 == e.count) continue;  // neighbours: they share a point
+            }
+            const int o1 = orient(e.ax, e.ay, e.bx, e.by, f.ax, f.ay), o2 = orient(e.ax, e.ay, e.bx, e.by, f.bx, f.by);
+            const int o3 = orient(f.ax, f.ay, f.bx, f.by, e.ax, e.ay), o4 = orient(f.ax, f.ay, f.bx, f.by, e.bx, e.by);
+            bool meet = o1 != o2 && o3 != o4 && o1 * o2 <= 0 && o3 * o4 <= 0;
+            double x = 0, y = 0;
+            if (meet && o1 != 0 && o2 != 0) {
+                // A proper crossing, on f where its end points' signed distances to e's line balance.
+                const double da = (e.bx - e.ax) * (f.ay - e.ay) - (e.by - e.ay) * (f.ax - e.ax);
+                const double db = (e.bx - e.ax) * (f.by - e.ay) - (e.by - e.ay) * (f.bx - e.ax);
+                const double t = da / (da - db);
+                x = f.ax + t * (f.bx - f.ax);
+                y = f.ay + t * (f.by - f.ay);
+            } else if (o1 == 0 && on_segment(e, f.ax, f.ay)) {
+                meet = true, x = f.ax, y = f.ay;
+            } else if (o2 == 0 && on_segment(e, f.bx, f.by)) {
+                meet = true, x = f.bx, y = f.by;
+            } else if (o3 == 0 && on_segment(f, e.ax, e.ay)) {
+                meet = true, x = e.ax, y = e.ay;
+            } else if (o4 == 0 && on_segment(f, e.bx, e.by)) {
+                meet = true, x = e.bx, y = e.by;
+            } else {
+                meet = false;
+            }
+            if (!meet) continue;
+            if (u) *u = x;
+            if (v) *v = y;
+            return true;
+        }
+    }
+    return false;
+}
+
 }  // namespace mirage

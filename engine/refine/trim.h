@@ -81,4 +81,10 @@ void clip_cells(const std::vector<double>& point_uv, const std::vector<ClipCell>
 // True if (u, v) is inside the region (winding number not zero), for tests and specials.
 bool trim_inside(const TrimRegion& region, double u, double v);
 
+// True if two edges of the region's loops (of one loop or of two) cross or touch, other than
+// neighbours in a loop at their shared point; *u, *v: a point where they do. The clippers'
+// cells assume loops that do not (a crossed cell the loops pass through twice is kept or
+// dropped whole). Stops looking, and says false, after a bounded number of edge pairs.
+bool trim_loops_cross(const TrimRegion& region, double* u, double* v);
+
 }  // namespace mirage

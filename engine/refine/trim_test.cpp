@@ -145,5 +145,45 @@ TEST(Trim, LoopsAlongGridLinesAndThroughCorners) {
     EXPECT_EQ(d.triangles.size(), 16u * 6u);
 }
 
+// Loops that cross or touch are found (and where), loops that only nest or lie apart are not.
+TEST(Trim, CrossingAndTouchingLoopsAreFound) {
+    auto square = [](double x0, double y0, double x1, double y1) { return std::vector<double>{x0, y0, x1, y0, x1, y1, x0, y1}; };
+    double u = -1, v = -1;
+    TrimRegion apart;
+    apart.loops = {square(0.1, 0.1, 0.4, 0.4), square(0.5, 0.5, 0.9, 0.9)};
+    EXPECT_FALSE(trim_loops_cross(apart, &u, &v));
+    TrimRegion nested;  // a hole inside a trim loop (clockwise)
+    nested.loops = {square(0.1, 0.1, 0.9, 0.9), {0.3, 0.3, 0.3, 0.7, 0.7, 0.7, 0.7, 0.3}};
+    EXPECT_FALSE(trim_loops_cross(nested, &u, &v));
+    // Two squares overlapping: their edges cross at (0.6, 0.4) and (0.4, 0.6).
+    TrimRegion crossing;
+    crossing.loops = {square(0.1, 0.1, 0.6, 0.6), square(0.4, 0.4, 0.9, 0.9)};
+    ASSERT_TRUE(trim_loops_cross(crossing, &u, &v));
+    EXPECT_TRUE((std::fabs(u - 0.6) < 1e-12 && std::fabs(v - 0.4) < 1e-12) ||
+                (std::fabs(u - 0.4) < 1e-12 && std::fabs(v - 0.6) < 1e-12))
+        << u << " " << v;
+    // One loop crossing itself (a figure eight) at (0.5, 0.5).
+    TrimRegion eight;
+    eight.loops = {{0.1, 0.1, 0.9, 0.9, 0.9, 0.1, 0.1, 0.9}};
+    ASSERT_TRUE(trim_loops_cross(eight, &u, &v));
+    EXPECT_NEAR(u, 0.5, 1e-12);
+    EXPECT_NEAR(v, 0.5, 1e-12);
+    // Two squares touching at a corner.
+    TrimRegion touching;
+    touching.loops = {square(0.1, 0.1, 0.5, 0.5), square(0.5, 0.5, 0.9, 0.9)};
+    ASSERT_TRUE(trim_loops_cross(touching, &u, &v));
+    EXPECT_EQ(u, 0.5);
+    EXPECT_EQ(v, 0.5);
+    // A many-sided circle alone: its neighbouring edges share points, nothing else meets.
+    TrimRegion circle;
+    circle.loops.emplace_back();
+    for (int i = 0; i < 4096; ++i) {
+        const double a = 2 * 3.14159265358979323846 * i / 4096;
+        circle.loops[0].push_back(0.5 + 0.4 * std::cos(a));
+        circle.loops[0].push_back(0.5 + 0.4 * std::sin(a));
+    }
+    EXPECT_FALSE(trim_loops_cross(circle, &u, &v));
+}
+
 }  // namespace
 }  // namespace mirage
