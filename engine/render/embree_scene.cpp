@@ -480,8 +480,7 @@ std::vector<miTag> EmbreeScene::materials() const {
 // The geometric normal from Embree's Ng, cross(p1 - p0, p2 - p0): in object space for an
 // instanced hit (then taken to world space like a normal), in world space for a flattened one
 // (negated where the placement mirrors).
-static V3 world_ng(const RTCRayHit& rh, bool instanced, float ng_sign, const float* normal_m) {
-    V3 ng{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
+static V3 world_ng(V3 ng, bool instanced, float ng_sign, const float* normal_m) {
     if (instanced) ng = mul(ng, normal_m);
     else if (ng_sign < 0) ng = {-ng.x, -ng.y, -ng.z};
     return ng;
@@ -490,7 +489,14 @@ static V3 world_ng(const RTCRayHit& rh, bool instanced, float ng_sign, const flo
 miVector EmbreeScene::geometric_normal(const RTCRayHit& rh) const {
     const bool instanced = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID;
     const Impl::TopEntry& top = impl_->top_entries[instanced ? rh.hit.instID[0] : rh.hit.geomID];
-    return to_mi(world_ng(rh, instanced, top.ng_sign, impl_->instances[top.instance].normal_m));
+    return to_mi(world_ng({rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z}, instanced, top.ng_sign, impl_->instances[top.instance].normal_m));
+}
+
+miVector EmbreeScene::geometric_normal(const RTCRayHit16& p, int i) const {
+    const bool instanced = p.hit.instID[0][i] != RTC_INVALID_GEOMETRY_ID;
+    const Impl::TopEntry& top = impl_->top_entries[instanced ? p.hit.instID[0][i] : p.hit.geomID[i]];
+    return to_mi(world_ng({p.hit.Ng_x[i], p.hit.Ng_y[i], p.hit.Ng_z[i]}, instanced, top.ng_sign,
+                          impl_->instances[top.instance].normal_m));
 }
 
 void EmbreeScene::fill_state(const RTCRayHit& rh, miState& state, HitStorage& storage, HitFacts* facts) const {
@@ -539,7 +545,7 @@ void EmbreeScene::fill_state(const RTCRayHit& rh, miState& state, HitStorage& st
         return V3{r[0], r[1], r[2]};
     };
 
-    V3 ng = world_ng(rh, instanced, top.ng_sign, inst.normal_m);
+    V3 ng = world_ng({rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z}, instanced, top.ng_sign, inst.normal_m);
     if (!normalize(ng)) ng = {0, 0, 1};
     V3 n = ng;
     bool have_n = false;

@@ -59,6 +59,10 @@ inline miVector hit_point(const RTCRayHit& rh) {
     const float t = rh.ray.tfar;
     return {rh.ray.org_x + t * rh.ray.dir_x, rh.ray.org_y + t * rh.ray.dir_y, rh.ray.org_z + t * rh.ray.dir_z};
 }
+inline miVector hit_point(const RTCRayHit16& p, int i) {
+    const float t = p.ray.tfar[i];
+    return {p.ray.org_x[i] + t * p.ray.dir_x[i], p.ray.org_y[i] + t * p.ray.dir_y[i], p.ray.org_z[i] + t * p.ray.dir_z[i]};
+}
 
 class EmbreeScene {
 public:
@@ -93,6 +97,7 @@ public:
     // The world-space geometric normal of a hit, unnormalized and not yet turned toward the ray
     // (fill_state's normal_geom before those two steps).
     miVector geometric_normal(const RTCRayHit& rayhit) const;
+    miVector geometric_normal(const RTCRayHit16& packet, int lane) const;
 
     size_t triangle_count() const;   // unique triangles (not instanced copies)
     size_t instance_count() const;

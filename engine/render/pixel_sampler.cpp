@@ -8,6 +8,7 @@
 #include "engine/host/render_control.h"
 #include "engine/host/shader_trace.h"
 #include "engine/host/state_data.h"
+#include "engine/render/ray_packet.h"
 
 namespace mirage {
 
@@ -160,9 +161,10 @@ void PixelSampler::trace_ahead(Worker& w, int x, int y) {
     }
     const bool prefetch = tracer_.shadow_prefetch_active();
     if (prefetch) w.shadows.resize(w.primaries.size() * ShadowPrefetch::kMaxLights);
+    w.eye_packets.resize((w.primaries.size() + 15) / 16);
     for (size_t b = 0; b < w.primaries.size(); b += 16)
         tracer_.intersect_eye_packet(w, w.primaries.data() + b, int(std::min<size_t>(16, w.primaries.size() - b)),
-                                     prefetch ? w.shadows.data() + b * ShadowPrefetch::kMaxLights : nullptr);
+                                     w.eye_packets[b / 16], prefetch ? w.shadows.data() + b * ShadowPrefetch::kMaxLights : nullptr);
     w.primary_x0 = x0;
     w.primary_y = y;
     w.primary_pixels = x1 - x0;
@@ -207,9 +209,9 @@ void PixelSampler::take_samples(Worker& w, int x, int y, int first, int count) {
             runtime_.call(lens, &c, &s, miSHADER_LENS);
             first_hit = s.child;
         } else if (pre) {
-            if (tracer_.shadow_prefetch_active())
-                w.sample_shadows = w.shadows.data() + size_t(pre - w.primaries.data()) * ShadowPrefetch::kMaxLights;
-            tracer_.trace_primary_hit(&c, &s, pre->hit);
+            const size_t index = size_t(pre - w.primaries.data());
+            if (tracer_.shadow_prefetch_active()) w.sample_shadows = w.shadows.data() + index * ShadowPrefetch::kMaxLights;
+            tracer_.trace_primary_hit(&c, &s, packet_lane(w.eye_packets[index / 16], int(index % 16)));
             w.sample_shadows = nullptr;
         } else {
             tracer_.trace_primary(&c, &s);

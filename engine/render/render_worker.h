@@ -54,11 +54,12 @@ struct RayRecord {
 };
 
 // An eye sample whose primary ray was traced ahead, in a packet with its neighbours
-// (Tracer::intersect_eye_packet): its position in the pixel, its ray and Embree's answer.
+// (Tracer::intersect_eye_packet): its position in the pixel and its ray. Embree's answer stays
+// in the packet (Worker::eye_packets) until the sample is shaded: read back lane by lane right
+// after Embree's vector stores, it stalled the loads.
 struct PrimaryRay {
     float dx, dy;
     miVector org, dir;
-    RTCRayHit hit;
 };
 
 // A shadow query traced ahead for a first hit (shadow_prefetch.h): the light, the exact ray
@@ -105,6 +106,7 @@ struct alignas(64) Worker {
     // The first samples of a run of pixels of row primary_y from primary_x0, primary_per_pixel
     // per pixel, traced ahead in packets (pixel_sampler.cpp).
     Buffer<PrimaryRay> primaries;
+    Buffer<RTCRayHit16> eye_packets;  // primaries[i]'s answer: lane i % 16 of eye_packets[i / 16]
     int primary_x0 = 0, primary_y = -1, primary_pixels = 0, primary_per_pixel = 0;
     // Their prefetched shadow queries (ShadowPrefetch::kMaxLights per primary), and those of the
     // sample being shaded (null: none).

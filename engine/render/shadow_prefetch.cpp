@@ -27,7 +27,7 @@ ShadowPrefetch::ShadowPrefetch(const ShaderRuntime& runtime, bool plain_occlusio
     count_ = n;
 }
 
-void ShadowPrefetch::trace(Worker& w, const EmbreeScene& scene, const PrimaryRay* rays, int n,
+void ShadowPrefetch::trace(Worker& w, const EmbreeScene& scene, const RTCRayHit16& eye, int n,
                            PrefetchedShadow* out) const {
     constexpr float kInfinity = std::numeric_limits<float>::infinity();
     // The hits: their points (as fill_state makes them), ray offsets and geometric normals.
@@ -39,14 +39,13 @@ void ShadowPrefetch::trace(Worker& w, const EmbreeScene& scene, const PrimaryRay
     HitPoint hits[16];
     for (int i = 0; i < n; ++i) {
         for (int k = 0; k < kMaxLights; ++k) out[size_t(i) * kMaxLights + size_t(k)].light = 0;
-        const RTCRayHit& rh = rays[i].hit;
         HitPoint& h = hits[i];
-        h.hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+        h.hit = eye.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
         if (!h.hit) continue;
-        h.p = hit_point(rh);
+        h.p = hit_point(eye, i);
         h.eps = ray_epsilon(h.p);
-        h.ng = scene.geometric_normal(rh);
-        h.ng_dir = h.ng.x * rh.ray.dir_x + h.ng.y * rh.ray.dir_y + h.ng.z * rh.ray.dir_z;
+        h.ng = scene.geometric_normal(eye, i);
+        h.ng_dir = h.ng.x * eye.ray.dir_x[i] + h.ng.y * eye.ray.dir_y[i] + h.ng.z * eye.ray.dir_z[i];
     }
     // The queries, light by light, so that a packet's rays share their light.
     PrefetchedShadow* queries[16 * kMaxLights];

@@ -44,10 +44,10 @@ public:
 
     bool active() const { return count_ > 0; }
 
-    // The shadow rays of the hits of rays[0..n) (an eye packet Embree has answered), into
-    // out[i * kMaxLights + light] for ray i (light = 0 where nothing was prefetched). Counts
+    // The shadow rays of the hits of lanes 0..n-1 of an eye packet Embree has answered, into
+    // out[i * kMaxLights + light] for lane i (light = 0 where nothing was prefetched). Counts
     // the rays traced in w.stats and records them in w.rays when recording.
-    void trace(Worker& w, const EmbreeScene& scene, const PrimaryRay* rays, int n, PrefetchedShadow* out) const;
+    void trace(Worker& w, const EmbreeScene& scene, const RTCRayHit16& eye, int n, PrefetchedShadow* out) const;
 
     // The prefetched answer in a sample's kMaxLights entries for exactly this shadow query, or null.
     static const PrefetchedShadow* find(const PrefetchedShadow* sample, miTag light, const miVector& from,

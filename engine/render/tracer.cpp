@@ -174,8 +174,7 @@ bool Tracer::intersect(miState* s, unsigned mask, float tnear, float tfar) {
     return false;
 }
 
-void Tracer::intersect_eye_packet(Worker& w, PrimaryRay* rays, int n, PrefetchedShadow* shadows) {
-    alignas(64) RTCRayHit16 p;
+void Tracer::intersect_eye_packet(Worker& w, const PrimaryRay* rays, int n, RTCRayHit16& p, PrefetchedShadow* shadows) {
     alignas(64) int valid[16];
     for (int i = 0; i < 16; ++i) {
         valid[i] = i < n ? -1 : 0;
@@ -194,8 +193,7 @@ void Tracer::intersect_eye_packet(Worker& w, PrimaryRay* rays, int n, Prefetched
     rtcInitIntersectContext(&ictx);
     ictx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     rtcIntersect16(valid, scene_.scene(), &ictx, &p);
-    for (int i = 0; i < n; ++i) rays[i].hit = packet_lane(p, i);
-    if (shadows && prefetch_.active()) prefetch_.trace(w, scene_, rays, n, shadows);
+    if (shadows && prefetch_.active()) prefetch_.trace(w, scene_, p, n, shadows);
 }
 
 miBoolean Tracer::trace_primary_hit(miColor* result, miState* s, const RTCRayHit& rh) {

@@ -86,12 +86,12 @@ public:
     miBoolean trace_primary(miColor* result, miState* s);
 
     // Eye rays traced ahead: rays[0..n) (1 <= n <= 16; org and dir set) are intersected as one
-    // coherent Embree packet over each ray's clip range, and each rays[i].hit holds the answer.
-    // Embree traces coherent packets several times faster than single rays; shading still
-    // happens sample by sample (trace_primary_hit). When the shadow prefetch is active, the
-    // hits' shadow rays are traced too, into shadows[i * ShadowPrefetch::kMaxLights ...]; the
-    // sampler points w.sample_shadows at a sample's entries while it is shaded.
-    void intersect_eye_packet(Worker& w, PrimaryRay* rays, int n, PrefetchedShadow* shadows);
+    // coherent Embree packet over each ray's clip range; lane i of `packet` holds ray i's answer
+    // (packet_lane). Embree traces coherent packets several times faster than single rays;
+    // shading still happens sample by sample (trace_primary_hit). When the shadow prefetch is
+    // active, the hits' shadow rays are traced too, into shadows[i * ShadowPrefetch::kMaxLights
+    // ...]; the sampler points w.sample_shadows at a sample's entries while it is shaded.
+    void intersect_eye_packet(Worker& w, const PrimaryRay* rays, int n, RTCRayHit16& packet, PrefetchedShadow* shadows);
     bool shadow_prefetch_active() const { return prefetch_.active(); }
 
     // trace_primary for a ray whose first Embree answer is known (intersect_eye_packet).
