@@ -464,6 +464,12 @@ bool EmbreeScene::any_face_restriction() const {
     return false;
 }
 
+bool EmbreeScene::any_embree_instance() const {
+    for (const Impl::TopEntry& e : impl_->top_entries)
+        if (!e.geometry) return true;
+    return false;
+}
+
 std::vector<miTag> EmbreeScene::materials() const {
     std::vector<miTag> tags;
     auto add = [&](miTag t) {

@@ -106,6 +106,8 @@ public:
     char face_of(const RTCRayHit& rayhit) const;
     // True if some placement's `face` flag excludes a side (then every query must see hits).
     bool any_face_restriction() const;
+    // True if some placement is behind an Embree instance (not flattened into the top level).
+    bool any_embree_instance() const;
     // Every material a hit can report (placements', per-polygon and by-label), each once.
     std::vector<miTag> materials() const;
     // The triangle of a hit (state->pri and pri_idx, as fill_state set them) in its object's

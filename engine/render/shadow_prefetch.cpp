@@ -74,9 +74,7 @@ void ShadowPrefetch::trace(Worker& w, const EmbreeScene& scene, const RTCRayHit1
     }
     for (int b = 0; b < m; b += 16) {
         const int lanes = std::min(16, m - b);
-        // A whole RTCRayHit16 with its hit part cleared, as the eye packets are made, though
-        // occlusion reads only the ray: with a bare RTCRay16 on the stack, Embree 3.13.5's
-        // 16-wide occlusion through instances never returned for some packets (AVX-512).
+        // Made like the eye packets (occlusion reads only the ray part).
         alignas(64) RTCRayHit16 packet;
         alignas(64) int valid[16];
         for (int i = 0; i < 16; ++i) {

@@ -102,8 +102,10 @@ Tracer::Tracer(const ShaderRuntime& runtime, const EmbreeScene& scene, const Cam
     for (miTag t : scene_.materials())
         if (shadow_shader(t)) shadow_shaders_ = true;
     face_restricted_ = scene_.any_face_restriction();
+    // Not through Embree instances: there Embree 3.13.5's rtcOccluded16 (AVX-512) did not
+    // return for some packets (shadow_prefetch.h).
     prefetch_ = ShadowPrefetch(runtime_, settings_.shadow != ShadowMode::off && !shadow_shaders_ && !face_restricted_,
-                               settings_.shadow_prefetch);
+                               settings_.shadow_prefetch && !scene_.any_embree_instance());
 }
 
 const miFunction* Tracer::shadow_shader(miTag material) const {

@@ -22,13 +22,15 @@ struct Render {
     std::string log;
 };
 
-Render render(const std::string& prefetch, const std::string& samples, const std::vector<std::string>& extra = {}) {
+Render render(const std::string& prefetch, const std::string& samples, const std::vector<std::string>& extra = {},
+              bool instanced = false) {
     const fs::path dir = fs::temp_directory_path() / "mirage_shadow_prefetch_tests";
     fs::create_directories(dir);
     std::string text = mirage::test::read_text(std::string(MIRAGE_TESTS_DIR) + "/render/scenes/shadow_prefetch.mi.in");
     text = std::regex_replace(text, std::regex("@PREFETCH@"), prefetch);
     text = std::regex_replace(text, std::regex("@SAMPLES@"), samples);
-    std::string name = prefetch + "_" + std::regex_replace(samples, std::regex(" "), "_");
+    text = std::regex_replace(text, std::regex("@EXTRA@"), instanced ? "\"pyramid_b\"" : "");
+    std::string name = prefetch + "_" + std::regex_replace(samples, std::regex(" "), "_") + (instanced ? "_instanced" : "");
     for (const std::string& e : extra) name += "_" + e;
     const fs::path scene = dir / (name + ".mi"), out = dir / (name + ".exr");
     mirage::test::write_text(scene.string(), text);
@@ -92,4 +94,13 @@ TEST(RenderShadowPrefetch, DeterministicForThreadsAndRegions) {
     const Render right = render("on", "1 1", {"--region", "46", "0", "96", "96"});
     ASSERT_TRUE(left.image.initialized() && right.image.initialized());
     expect_same(OIIO::ImageBufAlgo::add(left.image, right.image), two.image);
+}
+
+// An object placed twice (an Embree instance) turns the prefetch off (shadow_prefetch.h): no
+// shadows line, and the picture is the one single rays give.
+TEST(RenderShadowPrefetch, OffWhenTheSceneHasEmbreeInstances) {
+    const Render on = render("on", "1 1", {}, true), off = render("off", "1 1", {}, true);
+    expect_same(on.image, off.image);
+    EXPECT_EQ(prefetch_counts(on.log).first, -1) << on.log;
+    EXPECT_GT(shadow_rays(on.log), 0) << on.log;
 }
