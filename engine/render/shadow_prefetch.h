@@ -23,8 +23,8 @@
 // Embree instance: objects placed more than once turn it off, because through instances
 // Embree 3.13.5's rtcOccluded16 on AVX-512 did not return for some packets, depending on what
 // lay on the caller's stack: reproduced outside mirage with a box behind an instance and a
-// function run just before the call, never with the same triangles flattened, nor with
-// rtcIntersect16 or rtcOccluded1 through the instance), and the scene has
+// function run just before the call, never with the same triangles flattened nor with
+// rtcIntersect16 in its place; single rays have never hung in any render), and the scene has
 // 1 to kMaxLights lights, each a point, spot or infinite light with a shader and no area. A hit is skipped for a light its geometric normal
 // turns away (mi_sample_light would not sample it); a light that casts no shadow (its shader
 // never calls mi_trace_shadow) wastes its prefetched rays: turn the option off for such scenes.
