@@ -159,12 +159,16 @@ void PixelSampler::trace_ahead(Worker& w, int x, int y) {
             camera_.primary_ray(float(px) + r.dx, float(y) + r.dy, r.org, r.dir);
         }
     }
-    const bool prefetch = tracer_.shadow_prefetch_active();
-    if (prefetch) w.shadows.resize(w.primaries.size() * ShadowPrefetch::kMaxLights);
     w.eye_packets.resize((w.primaries.size() + 15) / 16);
+    if (tracer_.shadow_prefetch_active()) {
+        // Nothing traced ahead yet (entries are filled when a sample first asks for a light).
+        w.shadows.resize(w.primaries.size() * ShadowPrefetch::kMaxLights);
+        for (PrefetchedShadow& e : w.shadows) e.light = 0;
+        w.packet_lights.assign(w.eye_packets.size(), 0);
+    }
     for (size_t b = 0; b < w.primaries.size(); b += 16)
         tracer_.intersect_eye_packet(w, w.primaries.data() + b, int(std::min<size_t>(16, w.primaries.size() - b)),
-                                     w.eye_packets[b / 16], prefetch ? w.shadows.data() + b * ShadowPrefetch::kMaxLights : nullptr);
+                                     w.eye_packets[b / 16]);
     w.primary_x0 = x0;
     w.primary_y = y;
     w.primary_pixels = x1 - x0;
@@ -210,7 +214,11 @@ void PixelSampler::take_samples(Worker& w, int x, int y, int first, int count) {
             first_hit = s.child;
         } else if (pre) {
             const size_t index = size_t(pre - w.primaries.data());
-            if (tracer_.shadow_prefetch_active()) w.sample_shadows = w.shadows.data() + index * ShadowPrefetch::kMaxLights;
+            if (tracer_.shadow_prefetch_active()) {
+                w.sample_shadows = w.shadows.data() + index * ShadowPrefetch::kMaxLights;
+                w.sample_packet = index / 16;
+                w.sample_lane = int(index % 16);
+            }
             tracer_.trace_primary_hit(&c, &s, packet_lane(w.eye_packets[index / 16], int(index % 16)));
             w.sample_shadows = nullptr;
         } else {

@@ -108,10 +108,14 @@ struct alignas(64) Worker {
     Buffer<PrimaryRay> primaries;
     Buffer<RTCRayHit16> eye_packets;  // primaries[i]'s answer: lane i % 16 of eye_packets[i / 16]
     int primary_x0 = 0, primary_y = -1, primary_pixels = 0, primary_per_pixel = 0;
-    // Their prefetched shadow queries (ShadowPrefetch::kMaxLights per primary), and those of the
-    // sample being shaded (null: none).
+    // Their shadow queries traced ahead (ShadowPrefetch::kMaxLights per primary), per eye packet
+    // the lights traced ahead so far (bit k: prefetch light k), and the sample being shaded's
+    // packet and lane (sample_shadows: its entries; null: none).
     Buffer<PrefetchedShadow> shadows;
+    Buffer<uint8_t> packet_lights;
     const PrefetchedShadow* sample_shadows = nullptr;
+    size_t sample_packet = 0;
+    int sample_lane = 0;
     // --debug-pixel (RenderSettings::debug_trace): the pixel whose samples are traced.
     ShaderTrace* debug_trace = nullptr;
     int debug_x = -1, debug_y = -1;

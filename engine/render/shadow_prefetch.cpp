@@ -27,73 +27,63 @@ ShadowPrefetch::ShadowPrefetch(const ShaderRuntime& runtime, bool plain_occlusio
     count_ = n;
 }
 
-void ShadowPrefetch::trace(Worker& w, const EmbreeScene& scene, const RTCRayHit16& eye, int n,
+int ShadowPrefetch::light_index(miTag light) const {
+    for (int k = 0; k < count_; ++k)
+        if (lights_[k].tag == light) return k;
+    return -1;
+}
+
+void ShadowPrefetch::trace(Worker& w, const EmbreeScene& scene, const RTCRayHit16& eye, int first, int n, int k,
                            PrefetchedShadow* out) const {
     constexpr float kInfinity = std::numeric_limits<float>::infinity();
-    // The hits: their points (as fill_state makes them), ray offsets and geometric normals.
-    struct HitPoint {
-        miVector p, ng;
-        float eps, ng_dir;  // ng_dir: ng . the eye ray's direction
-        bool hit;
-    };
-    HitPoint hits[16];
-    for (int i = 0; i < n; ++i) {
-        for (int k = 0; k < kMaxLights; ++k) out[size_t(i) * kMaxLights + size_t(k)].light = 0;
-        HitPoint& h = hits[i];
-        h.hit = eye.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
-        if (!h.hit) continue;
-        h.p = hit_point(eye, i);
-        h.eps = ray_epsilon(h.p);
-        h.ng = scene.geometric_normal(eye, i);
-        h.ng_dir = h.ng.x * eye.ray.dir_x[i] + h.ng.y * eye.ray.dir_y[i] + h.ng.z * eye.ray.dir_z[i];
-    }
-    // The queries, light by light, so that a packet's rays share their light.
-    PrefetchedShadow* queries[16 * kMaxLights];
+    const Light& l = lights_[k];
+    PrefetchedShadow* queries[16];
     int m = 0;
-    for (int k = 0; k < count_; ++k) {
-        const Light& l = lights_[k];
-        for (int i = 0; i < n; ++i) {
-            const HitPoint& h = hits[i];
-            if (!h.hit) continue;
-            miVector to_light = l.to_light;
-            float tfar = kInfinity;
-            if (!l.infinite) {
-                float distance = 0;
-                toward_light_point(h.p, l.origin, to_light, distance);
-                tfar = distance - h.eps;  // the tracer's float(ls->dist) - eps, ls->dist = double(distance)
-            }
-            if (!(tfar > h.eps)) continue;
-            // The light on the side the ray came from, else mi_sample_light would not sample it.
-            if (h.ng_dir * (h.ng.x * to_light.x + h.ng.y * to_light.y + h.ng.z * to_light.z) >= 0) continue;
-            PrefetchedShadow& e = out[size_t(i) * kMaxLights + size_t(k)];
-            e.light = l.tag;
-            const float ray[8] = {h.p.x, h.p.y, h.p.z, to_light.x, to_light.y, to_light.z, h.eps, tfar};
-            std::memcpy(e.ray, ray, sizeof ray);
-            queries[m++] = &e;
+    for (int i = first; i < n; ++i) {
+        PrefetchedShadow& e = out[size_t(i) * kMaxLights + size_t(k)];
+        e.light = 0;
+        if (eye.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) continue;
+        // The hit point as fill_state makes it, the tracer's ray offset, the light's direction
+        // and distance as mi_sample_light computes them.
+        const miVector p = hit_point(eye, i);
+        const float eps = ray_epsilon(p);
+        miVector to_light = l.to_light;
+        float tfar = kInfinity;
+        if (!l.infinite) {
+            float distance = 0;
+            toward_light_point(p, l.origin, to_light, distance);
+            tfar = distance - eps;  // the tracer's float(ls->dist) - eps, ls->dist = double(distance)
         }
+        if (!(tfar > eps)) continue;
+        // The light on the side the eye ray came from, else mi_sample_light would not sample it.
+        const miVector ng = scene.geometric_normal(eye, i);
+        const float ng_eye = ng.x * eye.ray.dir_x[i] + ng.y * eye.ray.dir_y[i] + ng.z * eye.ray.dir_z[i];
+        if (ng_eye * (ng.x * to_light.x + ng.y * to_light.y + ng.z * to_light.z) >= 0) continue;
+        e.light = l.tag;
+        const float ray[8] = {p.x, p.y, p.z, to_light.x, to_light.y, to_light.z, eps, tfar};
+        std::memcpy(e.ray, ray, sizeof ray);
+        queries[m++] = &e;
     }
-    for (int b = 0; b < m; b += 16) {
-        const int lanes = std::min(16, m - b);
-        // Made like the eye packets (occlusion reads only the ray part).
-        alignas(64) RTCRayHit16 packet;
-        alignas(64) int valid[16];
-        for (int i = 0; i < 16; ++i) {
-            const float* ray = queries[b + (i < lanes ? i : 0)]->ray;  // unused lanes repeat a valid ray
-            valid[i] = i < lanes ? -1 : 0;
-            set_packet_lane(packet, i, ray, ray + 3, ray[6], ray[7], kMaskShadow);
+    if (m == 0) return;
+    // Made like the eye packets (occlusion reads only the ray part).
+    alignas(64) RTCRayHit16 packet;
+    alignas(64) int valid[16];
+    for (int i = 0; i < 16; ++i) {
+        const float* ray = queries[i < m ? i : 0]->ray;  // unused lanes repeat a valid ray
+        valid[i] = i < m ? -1 : 0;
+        set_packet_lane(packet, i, ray, ray + 3, ray[6], ray[7], kMaskShadow);
+    }
+    if (w.rays)
+        for (int i = 0; i < m; ++i) {
+            const float* ray = queries[i]->ray;
+            w.rays->push_back(RayRecord{{ray[0], ray[1], ray[2]}, {ray[3], ray[4], ray[5]}, ray[6], ray[7], kMaskShadow, 1,
+                                        i == 0 ? uint8_t(m) : RayRecord::kPacketLane});
         }
-        if (w.rays)
-            for (int i = 0; i < lanes; ++i) {
-                const float* ray = queries[b + i]->ray;
-                w.rays->push_back(RayRecord{{ray[0], ray[1], ray[2]}, {ray[3], ray[4], ray[5]}, ray[6], ray[7], kMaskShadow, 1,
-                                            i == 0 ? uint8_t(lanes) : RayRecord::kPacketLane});
-            }
-        RTCIntersectContext ictx;
-        rtcInitIntersectContext(&ictx);
-        ictx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-        rtcOccluded16(valid, scene.scene(), &ictx, &packet.ray);
-        for (int i = 0; i < lanes; ++i) queries[b + i]->blocked = packet.ray.tfar[i] < 0;  // -inf on a hit
-    }
+    RTCIntersectContext ictx;
+    rtcInitIntersectContext(&ictx);
+    ictx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    rtcOccluded16(valid, scene.scene(), &ictx, &packet.ray);
+    for (int i = 0; i < m; ++i) queries[i]->blocked = packet.ray.tfar[i] < 0;  // -inf on a hit
     w.stats.shadow_prefetched += uint64_t(m);
 }
 

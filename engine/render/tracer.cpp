@@ -176,7 +176,7 @@ bool Tracer::intersect(miState* s, unsigned mask, float tnear, float tfar) {
     return false;
 }
 
-void Tracer::intersect_eye_packet(Worker& w, const PrimaryRay* rays, int n, RTCRayHit16& p, PrefetchedShadow* shadows) {
+void Tracer::intersect_eye_packet(Worker& w, const PrimaryRay* rays, int n, RTCRayHit16& p) {
     alignas(64) int valid[16];
     for (int i = 0; i < 16; ++i) {
         valid[i] = i < n ? -1 : 0;
@@ -195,7 +195,20 @@ void Tracer::intersect_eye_packet(Worker& w, const PrimaryRay* rays, int n, RTCR
     rtcInitIntersectContext(&ictx);
     ictx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     rtcIntersect16(valid, scene_.scene(), &ictx, &p);
-    if (shadows && prefetch_.active()) prefetch_.trace(w, scene_, p, n, shadows);
+}
+
+const PrefetchedShadow* Tracer::prefetched(Worker& w, miTag light, const miVector& from, const miVector& to_light,
+                                           float tnear, float tfar) const {
+    if (const PrefetchedShadow* e = ShadowPrefetch::find(w.sample_shadows, light, from, to_light, tnear, tfar)) return e;
+    const int k = prefetch_.light_index(light);
+    uint8_t& traced = w.packet_lights[w.sample_packet];
+    if (k < 0 || (traced & (1u << k))) return nullptr;
+    // The first query of this packet toward the light: its hits from this sample on, as a packet.
+    traced = uint8_t(traced | (1u << k));
+    const size_t first = w.sample_packet * 16;
+    const int n = int(std::min<size_t>(16, w.primaries.size() - first));
+    prefetch_.trace(w, scene_, w.eye_packets[w.sample_packet], w.sample_lane, n, k, w.shadows.data() + first * ShadowPrefetch::kMaxLights);
+    return ShadowPrefetch::find(w.sample_shadows, light, from, to_light, tnear, tfar);
 }
 
 miBoolean Tracer::trace_primary_hit(miColor* result, miState* s, const RTCRayHit& rh) {
@@ -479,7 +492,7 @@ miBoolean Tracer::hook_shadow(void* p, miColor* result, miState* ls) {
         // packet), and no shadow state unless a segment's volume needs one.
         bool blocked = false;
         if (const PrefetchedShadow* ahead =
-                w.sample_shadows ? ShadowPrefetch::find(w.sample_shadows, ls->light_instance, from, to_light, eps, tfar) : nullptr) {
+                w.sample_shadows ? r.prefetched(w, ls->light_instance, from, to_light, eps, tfar) : nullptr) {
             blocked = ahead->blocked;
             ++w.stats.shadow_prefetch_used;
         } else {

@@ -89,9 +89,10 @@ public:
     // coherent Embree packet over each ray's clip range; lane i of `packet` holds ray i's answer
     // (packet_lane). Embree traces coherent packets several times faster than single rays;
     // shading still happens sample by sample (trace_primary_hit). When the shadow prefetch is
-    // active, the hits' shadow rays are traced too, into shadows[i * ShadowPrefetch::kMaxLights
-    // ...]; the sampler points w.sample_shadows at a sample's entries while it is shaded.
-    void intersect_eye_packet(Worker& w, const PrimaryRay* rays, int n, RTCRayHit16& packet, PrefetchedShadow* shadows);
+    // active, the sampler points w.sample_shadows (and sample_packet, sample_lane) at a
+    // sample's entries while it is shaded; its first hits' shadow rays are traced ahead from
+    // there (shadow_prefetch.h).
+    void intersect_eye_packet(Worker& w, const PrimaryRay* rays, int n, RTCRayHit16& packet);
     bool shadow_prefetch_active() const { return prefetch_.active(); }
 
     // trace_primary for a ray whose first Embree answer is known (intersect_eye_packet).
@@ -116,6 +117,10 @@ private:
     void apply_volume(miColor* result, miState* s) const;
     void set_refraction_volume(miState* s) const;
     bool occluded(Worker& w, const miVector& org, const miVector& dir, float tnear, float tfar);
+    // The answer traced ahead for this shadow query of the sample being shaded (tracing its eye
+    // packet's toward the light now if none was yet), or null.
+    const PrefetchedShadow* prefetched(Worker& w, miTag light, const miVector& from, const miVector& to_light, float tnear,
+                                       float tfar) const;
     miBoolean shadow_unsorted(miColor* result, miState* c, const miState* ls, float tnear, float tfar);
     miBoolean shadow_sorted(miColor* result, miState* c, miState* ls, float tnear, float tfar);
     miBoolean shadow_segment(miColor* result, miState* seg);

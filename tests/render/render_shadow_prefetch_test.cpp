@@ -23,14 +23,16 @@ struct Render {
 };
 
 Render render(const std::string& prefetch, const std::string& samples, const std::vector<std::string>& extra = {},
-              bool instanced = false) {
+              bool instanced = false, bool lights_cast_shadows = true) {
     const fs::path dir = fs::temp_directory_path() / "mirage_shadow_prefetch_tests";
     fs::create_directories(dir);
     std::string text = mirage::test::read_text(std::string(MIRAGE_TESTS_DIR) + "/render/scenes/shadow_prefetch.mi.in");
     text = std::regex_replace(text, std::regex("@PREFETCH@"), prefetch);
     text = std::regex_replace(text, std::regex("@SAMPLES@"), samples);
     text = std::regex_replace(text, std::regex("@EXTRA@"), instanced ? "\"pyramid_b\"" : "");
-    std::string name = prefetch + "_" + std::regex_replace(samples, std::regex(" "), "_") + (instanced ? "_instanced" : "");
+    if (!lights_cast_shadows) text = std::regex_replace(text, std::regex("\"shadow\" on"), "\"shadow\" off");
+    std::string name = prefetch + "_" + std::regex_replace(samples, std::regex(" "), "_") + (instanced ? "_instanced" : "") +
+                       (lights_cast_shadows ? "" : "_no_shadows");
     for (const std::string& e : extra) name += "_" + e;
     const fs::path scene = dir / (name + ".mi"), out = dir / (name + ".exr");
     mirage::test::write_text(scene.string(), text);
@@ -103,4 +105,13 @@ TEST(RenderShadowPrefetch, OffWhenTheSceneHasEmbreeInstances) {
     expect_same(on.image, off.image);
     EXPECT_EQ(prefetch_counts(on.log).first, -1) << on.log;
     EXPECT_GT(shadow_rays(on.log), 0) << on.log;
+}
+
+// Rays are traced ahead toward a light only once a shader asks for its shadow: lights whose
+// shaders cast none (mib_light_* with "shadow" off) cost nothing.
+TEST(RenderShadowPrefetch, LightsThatCastNoShadowsTraceNothingAhead) {
+    const Render on = render("on", "1 1", {}, false, false), off = render("off", "1 1", {}, false, false);
+    expect_same(on.image, off.image);
+    EXPECT_EQ(shadow_rays(on.log), 0) << on.log;
+    EXPECT_EQ(prefetch_counts(on.log).first, -1) << on.log;  // no shadows line: none traced ahead
 }
