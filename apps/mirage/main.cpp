@@ -57,14 +57,24 @@ void install_interrupt_handlers() {
     sigaction(SIGTERM, &sa, nullptr);
 }
 
-// `--samples N` alone means MIN = MAX = N, but CLI11 would take a scene file after it as MAX:
-// spell that case out as `--samples N N`. Arguments in order, without the program name.
+// `--samples N` (or `--samples=N`) alone means MIN = MAX = N, but CLI11 would take a scene
+// file after it as MAX: spell that case out as `--samples N N`. Arguments in order, without the
+// program name.
 std::vector<std::string> spelled_out_samples(int argc, char** argv) {
     auto integer = [](const std::string& t) {
         size_t i = t[0] == '-' || t[0] == '+' ? 1 : 0;
         return i < t.size() && t.find_first_not_of("0123456789", i) == std::string::npos;
     };
-    std::vector<std::string> args(argv + 1, argv + argc);
+    std::vector<std::string> args;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a.rfind("--samples=", 0) == 0) {
+            args.push_back("--samples");
+            args.push_back(a.substr(10));
+        } else {
+            args.push_back(a);
+        }
+    }
     for (size_t i = 0; i + 1 < args.size(); ++i)
         if (args[i] == "--samples" && integer(args[i + 1]) && (i + 2 == args.size() || !integer(args[i + 2])))
             args.insert(args.begin() + std::ptrdiff_t(i) + 2, args[i + 1]);

@@ -934,18 +934,10 @@ TEST(Freeform, HostileDegreeAndSubdivisionsAreBounded) {
     EXPECT_LE(c.meshes[0].triangle_count(), 5000u);
 }
 
-TEST(Freeform, DelaunayOnTheBumpSheetAndCrossingLoopsFallBack) {
-    Refined grid(bump_sheet("grid distance 0.002 0 6"));
-    Refined dl(bump_sheet("delaunay distance 0.002 0 6"));
-    ASSERT_TRUE(dl.ok);
-    EXPECT_TRUE(dl.ids.empty());
-    std::cout << "bump sheet, distance 0.002: grid " << grid.meshes[0].triangle_count() << " triangles, delaunay "
-              << dl.meshes[0].triangle_count() << "\n";
-    EXPECT_LT(dl.meshes[0].triangle_count() * 2, grid.meshes[0].triangle_count());
-    EXPECT_EQ(inner_boundary_edges(dl.meshes[0], 0, 8), 0);
-    EXPECT_NEAR(area(dl.meshes[0]), area(grid.meshes[0]), 1e-3 * area(grid.meshes[0]));
-    // Two trim loops crossing each other: the triangulation cannot hold both; the tree takes over.
-    const std::string crossing = R"(
+// Two square trim loops, [.1, .6]^2 and [.4, .9]^2, crossing at (.6, .4) and (.4, .6), on a
+// bilinear unit patch approximated by `approximation` (an `approximate surface` statement's body).
+std::string crossing_squares(const std::string& approximation) {
+    return R"(
 object "o" visible on
   basis "b1" bezier 1
   group
@@ -957,10 +949,24 @@ object "o" visible on
     surface "s" "m" "b1" 0. 1. 0. 1.  "b1" 0. 1. 0. 1.  0 1 2 3
       trim "a" 0. 4.
       trim "b" 0. 4.
-    approximate surface delaunay length 0.1 0 6 "s"
+    approximate surface )" + approximation + R"( "s"
   end group
 end object
 )";
+}
+
+TEST(Freeform, DelaunayOnTheBumpSheetAndCrossingLoopsFallBack) {
+    Refined grid(bump_sheet("grid distance 0.002 0 6"));
+    Refined dl(bump_sheet("delaunay distance 0.002 0 6"));
+    ASSERT_TRUE(dl.ok);
+    EXPECT_TRUE(dl.ids.empty());
+    std::cout << "bump sheet, distance 0.002: grid " << grid.meshes[0].triangle_count() << " triangles, delaunay "
+              << dl.meshes[0].triangle_count() << "\n";
+    EXPECT_LT(dl.meshes[0].triangle_count() * 2, grid.meshes[0].triangle_count());
+    EXPECT_EQ(inner_boundary_edges(dl.meshes[0], 0, 8), 0);
+    EXPECT_NEAR(area(dl.meshes[0]), area(grid.meshes[0]), 1e-3 * area(grid.meshes[0]));
+    // Two trim loops crossing each other: the triangulation cannot hold both; the tree takes over.
+    const std::string crossing = crossing_squares("delaunay length 0.1 0 6");
     Refined c(crossing);
     ASSERT_TRUE(c.ok);
     EXPECT_EQ(c.ids, (std::vector<std::string>{"freeform-trim-crossing", "freeform-delaunay"}));
@@ -983,27 +989,9 @@ end object
 
 // Crossing trim loops are reported whatever the style; the surface is still tessellated.
 TEST(Freeform, CrossingTrimLoopsAreReportedInEveryStyle) {
-    const std::string crossing = R"(
-object "o" visible on
-  basis "b1" bezier 1
-  group
-    0 0 0  1 0 0  0 1 0  1 1 0
-    .1 .1 0  .6 .1 0  .6 .6 0  .1 .6 0  .4 .4 0  .9 .4 0  .9 .9 0  .4 .9 0
-    v 0 v 1 v 2 v 3 v 4 v 5 v 6 v 7 v 8 v 9 v 10 v 11
-    curve "a" "b1" 0. 1. 2. 3. 4. 4 5 6 7 4
-    curve "b" "b1" 0. 1. 2. 3. 4. 8 9 10 11 8
-    surface "s" "m" "b1" 0. 1. 0. 1.  "b1" 0. 1. 0. 1.  0 1 2 3
-      trim "a" 0. 4.
-      trim "b" 0. 4.
-    approximate surface @STYLE@ "s"
-  end group
-end object
-)";
     for (const char* style : {"parametric 8 8", "grid length 0.1 0 6", "tree length 0.1 0 6", "delaunay length 0.1 0 6"}) {
         SCOPED_TRACE(style);
-        std::string text = crossing;
-        text.replace(text.find("@STYLE@"), 7, style);
-        Refined r(text);
+        Refined r(crossing_squares(style));
         ASSERT_TRUE(r.ok);
         ASSERT_FALSE(r.ids.empty());
         EXPECT_EQ(r.ids[0], "freeform-trim-crossing");
@@ -1011,10 +999,9 @@ end object
         EXPECT_GT(r.meshes[0].triangle_count(), 0u);
     }
     // The same loops apart: nothing to say.
-    std::string apart = crossing;
+    std::string apart = crossing_squares("tree length 0.1 0 6");
     const std::string second = ".4 .4 0  .9 .4 0  .9 .9 0  .4 .9 0";
     apart.replace(apart.find(second), second.size(), ".7 .7 0  .9 .7 0  .9 .9 0  .7 .9 0");
-    apart.replace(apart.find("@STYLE@"), 7, "tree length 0.1 0 6");
     Refined r(apart);
     ASSERT_TRUE(r.ok);
     EXPECT_TRUE(r.ids.empty());

@@ -99,6 +99,9 @@ TEST(Command, NumberListOptionsLeaveTheSceneFileAfterThem) {
     r = run_in(dir, {"-v", "4", "-o", "a.exr", "--samples", "2", "2", scene});
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_EQ(samples_per_pixel(r.output, &at_most), 16.0) << r.output;
+    r = run_in(dir, {"-o", "a.exr", "--samples=1", scene});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(samples_per_pixel(r.output, &at_most), 4.0) << r.output;
     for (const std::vector<std::string>& option :
          {std::vector<std::string>{"--region", "0", "0", "8", "8"}, {"--resolution", "16", "16"}}) {
         std::vector<std::string> args = {"-v", "4", "-o", "a.exr"};
